@@ -1,0 +1,7 @@
+file(GLOB ROVERLOOP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cc)
+foreach(source ${ROVERLOOP_BENCH_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE roverloop_core roverloop_warnings benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE ROVERLOOP_BENCHMARKS_DIR="${ROVERLOOP_BENCHMARKS_DIR}")
+endforeach()

@@ -1,0 +1,281 @@
+#include "core/temporal_network.h"
+
+#include <algorithm>
+
+#include "core/check.h"
+
+namespace roverloop::core {
+
+TemporalNetwork::TemporalNetwork(Time horizon) : horizon_(horizon) {
+  ROVERLOOP_CHECK(horizon >= 0);
+  lb_.push_back(0);
+  ub_.push_back(0);
+  out_.emplace_back();
+  in_.emplace_back();
+  in_queue_.push_back(0);
+  recorded_stamp_.push_back(0);
+}
+
+PointId TemporalNetwork::AddPoint() {
+  lb_.push_back(0);
+  ub_.push_back(horizon_);
+  out_.emplace_back();
+  in_.emplace_back();
+  in_queue_.push_back(0);
+  recorded_stamp_.push_back(0);
+  return static_cast<PointId>(lb_.size() - 1);
+}
+
+void TemporalNetwork::Record(PointId p) {
+  if (recorded_stamp_[p] == stamp_) return;
+  recorded_stamp_[p] = stamp_;
+  trail_.push_back({p, lb_[p], ub_[p]});
+}
+
+void TemporalNetwork::Rollback() {
+  for (auto it = trail_.rbegin(); it != trail_.rend(); ++it) {
+    lb_[it->point] = it->lb;
+    ub_[it->point] = it->ub;
+  }
+  trail_.clear();
+}
+
+// Upper bounds flow forward along edges: ub(to) <= ub(from) + distance. A new
+// edge u -> v that lowers ub(u) itself closes a negative cycle through it, and a
+// point with ub < lb is a negative cycle through the origin (Cesta & Oddi 1996).
+bool TemporalNetwork::PropagateUpper(EdgeId e) {
+  const Edge& edge = edges_[e];
+  const PointId source = edge.from;
+  if (ub_[source] + edge.distance >= ub_[edge.to]) return true;
+  queue_.clear();
+  Record(edge.to);
+  ub_[edge.to] = ub_[source] + edge.distance;
+  ++work_;
+  if (ub_[edge.to] < lb_[edge.to]) return false;
+  queue_.push_back(edge.to);
+  bool ok = true;
+  for (size_t head = 0; head < queue_.size() && ok; ++head) {
+    const PointId x = queue_[head];
+    in_queue_[x] = 0;
+    for (EdgeId out : out_[x]) {
+      const Edge& next = edges_[out];
+      const Time candidate = ub_[x] + next.distance;
+      if (candidate >= ub_[next.to]) continue;
+      if (next.to == source || candidate < lb_[next.to]) {
+        ok = false;
+        break;
+      }
+      Record(next.to);
+      ub_[next.to] = candidate;
+      ++work_;
+      if (!in_queue_[next.to]) {
+        in_queue_[next.to] = 1;
+        queue_.push_back(next.to);
+      }
+    }
+  }
+  for (PointId p : queue_) in_queue_[p] = 0;
+  return ok;
+}
+
+// Lower bounds flow backward: lb(from) >= lb(to) - distance.
+bool TemporalNetwork::PropagateLower(EdgeId e) {
+  const Edge& edge = edges_[e];
+  const PointId source = edge.to;
+  if (lb_[source] - edge.distance <= lb_[edge.from]) return true;
+  queue_.clear();
+  Record(edge.from);
+  lb_[edge.from] = lb_[source] - edge.distance;
+  ++work_;
+  if (lb_[edge.from] > ub_[edge.from]) return false;
+  queue_.push_back(edge.from);
+  bool ok = true;
+  for (size_t head = 0; head < queue_.size() && ok; ++head) {
+    const PointId x = queue_[head];
+    in_queue_[x] = 0;
+    for (EdgeId in : in_[x]) {
+      const Edge& prev = edges_[in];
+      const Time candidate = lb_[x] - prev.distance;
+      if (candidate <= lb_[prev.from]) continue;
+      if (prev.from == source || candidate > ub_[prev.from]) {
+        ok = false;
+        break;
+      }
+      Record(prev.from);
+      lb_[prev.from] = candidate;
+      ++work_;
+      if (!in_queue_[prev.from]) {
+        in_queue_[prev.from] = 1;
+        queue_.push_back(prev.from);
+      }
+    }
+  }
+  for (PointId p : queue_) in_queue_[p] = 0;
+  return ok;
+}
+
+void TemporalNetwork::Unlink(std::vector<EdgeId>& list, EdgeId e) {
+  auto it = std::find(list.begin(), list.end(), e);
+  ROVERLOOP_CHECK(it != list.end());
+  *it = list.back();
+  list.pop_back();
+}
+
+EdgeId TemporalNetwork::Post(PointId from, PointId to, Time distance) {
+  ROVERLOOP_CHECK(from >= 0 && from < num_points() && to >= 0 && to < num_points());
+  ROVERLOOP_CHECK(from != to);  // PostInterval handles a point against itself
+  EdgeId e;
+  if (!free_edges_.empty()) {
+    e = free_edges_.back();
+    free_edges_.pop_back();
+  } else {
+    e = static_cast<EdgeId>(edges_.size());
+    edges_.emplace_back();
+  }
+  edges_[e] = {from, to, distance, true};
+  out_[from].push_back(e);
+  in_[to].push_back(e);
+  ++num_live_edges_;
+
+  ++stamp_;
+  trail_.clear();
+  if (PropagateUpper(e) && PropagateLower(e)) {
+    trail_.clear();
+    return e;
+  }
+  Rollback();
+  Unlink(out_[from], e);
+  Unlink(in_[to], e);
+  edges_[e].live = false;
+  free_edges_.push_back(e);
+  --num_live_edges_;
+  return kNoEdge;
+}
+
+bool TemporalNetwork::PostInterval(PointId from, PointId to, Time lo, Time hi,
+                                   EdgeId edges[2]) {
+  EdgeId posted[2] = {kNoEdge, kNoEdge};
+  if (lo > hi) return false;
+  if (from == to) {
+    if (lo > 0 || hi < 0) return false;
+  } else {
+    if (hi < kNoBound) {
+      posted[0] = Post(from, to, hi);
+      if (posted[0] == kNoEdge) return false;
+    }
+    if (lo > -kNoBound) {
+      posted[1] = Post(to, from, -lo);
+      if (posted[1] == kNoEdge) {
+        if (posted[0] != kNoEdge) Retract(std::span<const EdgeId>(posted, 1));
+        return false;
+      }
+    }
+  }
+  if (edges != nullptr) {
+    edges[0] = posted[0];
+    edges[1] = posted[1];
+  }
+  return true;
+}
+
+void TemporalNetwork::Retract(std::span<const EdgeId> edges) {
+  if (edges.empty()) return;
+  for (EdgeId e : edges) {
+    if (e == kNoEdge) continue;
+    ROVERLOOP_CHECK(e >= 0 && e < static_cast<EdgeId>(edges_.size()) && edges_[e].live);
+    Unlink(out_[edges_[e].from], e);
+    Unlink(in_[edges_[e].to], e);
+    edges_[e].live = false;
+    free_edges_.push_back(e);
+    --num_live_edges_;
+  }
+  RecomputeAll();
+}
+
+// Label-correcting shortest paths from the origin (ub) and to it (lb), from the
+// trivial bounds [0, horizon]. The network was consistent with more constraints,
+// so this terminates.
+void TemporalNetwork::RecomputeAll() {
+  const int n = num_points();
+  std::fill(lb_.begin(), lb_.end(), 0);
+  std::fill(ub_.begin(), ub_.end(), horizon_);
+  ub_[kOrigin] = 0;
+  queue_.clear();
+  for (PointId p = 0; p < n; ++p) {
+    queue_.push_back(p);
+    in_queue_[p] = 1;
+  }
+  for (size_t head = 0; head < queue_.size(); ++head) {
+    const PointId x = queue_[head];
+    in_queue_[x] = 0;
+    for (EdgeId out : out_[x]) {
+      const Edge& next = edges_[out];
+      if (ub_[x] + next.distance < ub_[next.to]) {
+        ub_[next.to] = ub_[x] + next.distance;
+        ++work_;
+        if (!in_queue_[next.to]) {
+          in_queue_[next.to] = 1;
+          queue_.push_back(next.to);
+        }
+      }
+    }
+    // Keep the queue from growing without bound: compact once half is consumed.
+    if (head > 4096 && head * 2 > queue_.size()) {
+      queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(head) + 1);
+      head = static_cast<size_t>(-1);
+    }
+  }
+  queue_.clear();
+  for (PointId p = 0; p < n; ++p) {
+    queue_.push_back(p);
+    in_queue_[p] = 1;
+  }
+  for (size_t head = 0; head < queue_.size(); ++head) {
+    const PointId x = queue_[head];
+    in_queue_[x] = 0;
+    for (EdgeId in : in_[x]) {
+      const Edge& prev = edges_[in];
+      if (lb_[x] - prev.distance > lb_[prev.from]) {
+        lb_[prev.from] = lb_[x] - prev.distance;
+        ++work_;
+        if (!in_queue_[prev.from]) {
+          in_queue_[prev.from] = 1;
+          queue_.push_back(prev.from);
+        }
+      }
+    }
+    if (head > 4096 && head * 2 > queue_.size()) {
+      queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(head) + 1);
+      head = static_cast<size_t>(-1);
+    }
+  }
+  queue_.clear();
+  ROVERLOOP_CHECK(lb_[kOrigin] == 0 && ub_[kOrigin] == 0);
+}
+
+TemporalNetwork MakeTemporalNetwork(const Model& model, bool* consistent) {
+  TemporalNetwork network(CalcHorizon(model));
+  bool ok = true;
+  for (size_t a = 0; a < model.activities.size(); ++a) {
+    const PointId s = network.AddPoint();
+    const PointId e = network.AddPoint();
+    ROVERLOOP_CHECK(s == StartOf(static_cast<ActivityId>(a)) && e == EndOf(static_cast<ActivityId>(a)));
+    const Time d = model.activities[a].duration;
+    ok = ok && network.PostInterval(s, e, d, d);
+  }
+  for (const TemporalConstraint& c : model.constraints) {
+    if (!ok) break;
+    ok = network.PostInterval(c.from, c.to, c.lo, c.hi);
+  }
+  for (const UnaryResource& r : model.unary_resources) {
+    if (!ok || r.initial_setup.empty() || !r.has_setups()) continue;
+    for (size_t i = 0; i < r.activities.size() && ok; ++i) {
+      ok = network.PostInterval(kOrigin, StartOf(r.activities[i]),
+                                r.initial_setup[static_cast<size_t>(r.setup_class[i])], kNoBound);
+    }
+  }
+  if (consistent != nullptr) *consistent = ok;
+  return network;
+}
+
+}  // namespace roverloop::core

@@ -1,0 +1,99 @@
+#pragma once
+/// The Simple Temporal Network (Dechter, Meiri & Pearl 1991) with incremental bound
+/// propagation (Cesta & Oddi 1996): time points, distance constraints
+/// `t(to) - t(from) <= distance`, and for every point its earliest time lb (the
+/// distance from the point to the origin, negated) and its latest time ub (the
+/// distance from the origin), kept up to date as constraints are posted.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/model.h"
+
+namespace roverloop::core {
+
+/// Identifies a posted distance constraint, for Retract().
+using EdgeId = int32_t;
+inline constexpr EdgeId kNoEdge = -1;
+
+class TemporalNetwork {
+ public:
+  /// A network with only the origin (point 0, fixed at time 0); every point added
+  /// later lies in [0, horizon].
+  explicit TemporalNetwork(Time horizon);
+
+  /// Adds a point with bounds [0, horizon] and returns its id (1, 2, ...).
+  PointId AddPoint();
+
+  /// Posts `t(to) - t(from) <= distance` and propagates. Cost is proportional to the
+  /// bounds that change. Returns kNoEdge when the constraint makes the network
+  /// inconsistent (a negative cycle); the network is then exactly as before the call.
+  EdgeId Post(PointId from, PointId to, Time distance);
+
+  /// Posts `lo <= t(to) - t(from) <= hi` as two distances (either may be kNoBound).
+  /// All or nothing: on inconsistency returns false and leaves the network as it was.
+  /// `edges`, when given, receives the ids posted (kNoEdge for a missing side).
+  bool PostInterval(PointId from, PointId to, Time lo, Time hi, EdgeId edges[2] = nullptr);
+
+  /// Removes posted constraints, then recomputes every bound from scratch. Retracting
+  /// never makes the network inconsistent.
+  void Retract(std::span<const EdgeId> edges);
+
+  /// Earliest time of `p`: the earliest-start schedule is all the lbs.
+  Time lb(PointId p) const { return lb_[p]; }
+  /// Latest time of `p`.
+  Time ub(PointId p) const { return ub_[p]; }
+  Time horizon() const { return horizon_; }
+  int num_points() const { return static_cast<int>(lb_.size()); }
+  /// Number of live (posted, not retracted) distance constraints.
+  int num_edges() const { return num_live_edges_; }
+  /// Bound updates made by propagation since construction (a work measure).
+  int64_t propagation_work() const { return work_; }
+
+  /// The posted distance of a live edge.
+  struct Edge {
+    PointId from = kOrigin;
+    PointId to = kOrigin;
+    Time distance = 0;
+    bool live = false;
+  };
+  const Edge& edge(EdgeId e) const { return edges_[e]; }
+
+ private:
+  struct Change {
+    PointId point;
+    Time lb;
+    Time ub;
+  };
+  bool PropagateUpper(EdgeId e);
+  bool PropagateLower(EdgeId e);
+  void Record(PointId p);
+  void Rollback();
+  void Unlink(std::vector<EdgeId>& list, EdgeId e);
+  void RecomputeAll();
+
+  Time horizon_;
+  std::vector<Time> lb_;
+  std::vector<Time> ub_;
+  std::vector<Edge> edges_;
+  std::vector<EdgeId> free_edges_;
+  std::vector<std::vector<EdgeId>> out_;  // edges leaving each point
+  std::vector<std::vector<EdgeId>> in_;   // edges entering each point
+  int num_live_edges_ = 0;
+  int64_t work_ = 0;
+
+  // Scratch for one propagation: the queue, membership, and the undo trail.
+  std::vector<PointId> queue_;
+  std::vector<uint8_t> in_queue_;
+  std::vector<Change> trail_;
+  std::vector<uint32_t> recorded_stamp_;
+  uint32_t stamp_ = 1;
+};
+
+/// Builds the network of `model`: the origin, the two points of every activity in
+/// order (see StartOf/EndOf), each duration, and every temporal constraint. Returns
+/// false in `*consistent` when the model's own constraints are inconsistent.
+TemporalNetwork MakeTemporalNetwork(const Model& model, bool* consistent);
+
+}  // namespace roverloop::core

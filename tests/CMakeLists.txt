@@ -1,0 +1,2 @@
+# One GoogleTest executable per library, tests/<folder>/*_test.cc.
+add_subdirectory(core)
