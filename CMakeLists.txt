@@ -34,6 +34,7 @@ set(ROVERLOOP_BENCHMARKS_DIR "${CMAKE_SOURCE_DIR}/../shared/benchmarks" CACHE PA
 get_filename_component(ROVERLOOP_BENCHMARKS_DIR "${ROVERLOOP_BENCHMARKS_DIR}" ABSOLUTE)
 
 add_subdirectory(core)
+add_subdirectory(proto)
 add_subdirectory(cli)
 
 if(ROVERLOOP_BUILD_TESTS)

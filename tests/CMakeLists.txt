@@ -1,2 +1,3 @@
 # One GoogleTest executable per library, tests/<folder>/*_test.cc.
 add_subdirectory(core)
+add_subdirectory(proto)
