@@ -53,6 +53,11 @@ bool TemporalNetwork::PropagateUpper(EdgeId e) {
   ++work_;
   if (ub_[edge.to] < lb_[edge.to]) return false;
   queue_.push_back(edge.to);
+  in_queue_[edge.to] = 1;
+  return DrainUpper(source);
+}
+
+bool TemporalNetwork::DrainUpper(PointId source) {
   bool ok = true;
   for (size_t head = 0; head < queue_.size() && ok; ++head) {
     const PointId x = queue_[head];
@@ -75,6 +80,7 @@ bool TemporalNetwork::PropagateUpper(EdgeId e) {
     }
   }
   for (PointId p : queue_) in_queue_[p] = 0;
+  queue_.clear();
   return ok;
 }
 
@@ -112,6 +118,34 @@ bool TemporalNetwork::PropagateLower(EdgeId e) {
   }
   for (PointId p : queue_) in_queue_[p] = 0;
   return ok;
+}
+
+bool TemporalNetwork::TightenHorizon(Time horizon) {
+  if (horizon >= horizon_) return true;
+  const int n = num_points();
+  for (PointId p = 1; p < n; ++p) {
+    if (lb_[p] > horizon) return false;
+  }
+  ++stamp_;
+  trail_.clear();
+  queue_.clear();
+  for (PointId p = 1; p < n; ++p) {
+    if (ub_[p] <= horizon) continue;
+    Record(p);
+    ub_[p] = horizon;
+    in_queue_[p] = 1;
+    queue_.push_back(p);
+  }
+  // The horizon is an edge origin -> p of that length for every p: it only lowers ubs,
+  // and a negative cycle through it shows as some ub below its lb.
+  const bool ok = DrainUpper(kOrigin);
+  if (!ok) {
+    Rollback();
+    return false;
+  }
+  trail_.clear();
+  horizon_ = horizon;
+  return true;
 }
 
 void TemporalNetwork::Unlink(std::vector<EdgeId>& list, EdgeId e) {
@@ -193,64 +227,67 @@ void TemporalNetwork::Retract(std::span<const EdgeId> edges) {
 }
 
 // Label-correcting shortest paths from the origin (ub) and to it (lb), from the
-// trivial bounds [0, horizon]. The network was consistent with more constraints,
-// so this terminates.
+// trivial bounds [0, horizon]. The network was consistent with more constraints, so
+// this terminates. Points are queued in the order of their old bounds (earliest lb
+// first, latest ub first), nearly a topological order of the supports, so that most
+// points settle in one pass instead of many.
 void TemporalNetwork::RecomputeAll() {
   const int n = num_points();
-  std::fill(lb_.begin(), lb_.end(), 0);
+  order_.resize(static_cast<size_t>(n));
+  for (PointId p = 0; p < n; ++p) order_[p] = p;
+  std::sort(order_.begin(), order_.end(),
+            [&](PointId a, PointId b) { return ub_[a] != ub_[b] ? ub_[a] > ub_[b] : a < b; });
   std::fill(ub_.begin(), ub_.end(), horizon_);
   ub_[kOrigin] = 0;
-  queue_.clear();
-  for (PointId p = 0; p < n; ++p) {
-    queue_.push_back(p);
-    in_queue_[p] = 1;
-  }
-  for (size_t head = 0; head < queue_.size(); ++head) {
-    const PointId x = queue_[head];
-    in_queue_[x] = 0;
+  Drain(order_, [&](PointId x) {
     for (EdgeId out : out_[x]) {
       const Edge& next = edges_[out];
       if (ub_[x] + next.distance < ub_[next.to]) {
         ub_[next.to] = ub_[x] + next.distance;
         ++work_;
-        if (!in_queue_[next.to]) {
-          in_queue_[next.to] = 1;
-          queue_.push_back(next.to);
-        }
+        Enqueue(next.to);
       }
     }
-    // Keep the queue from growing without bound: compact once half is consumed.
-    if (head > 4096 && head * 2 > queue_.size()) {
-      queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(head) + 1);
-      head = static_cast<size_t>(-1);
-    }
-  }
-  queue_.clear();
-  for (PointId p = 0; p < n; ++p) {
-    queue_.push_back(p);
-    in_queue_[p] = 1;
-  }
-  for (size_t head = 0; head < queue_.size(); ++head) {
-    const PointId x = queue_[head];
-    in_queue_[x] = 0;
+  });
+  for (PointId p = 0; p < n; ++p) order_[p] = p;
+  std::sort(order_.begin(), order_.end(),
+            [&](PointId a, PointId b) { return lb_[a] != lb_[b] ? lb_[a] < lb_[b] : a < b; });
+  std::fill(lb_.begin(), lb_.end(), 0);
+  Drain(order_, [&](PointId x) {
     for (EdgeId in : in_[x]) {
       const Edge& prev = edges_[in];
       if (lb_[x] - prev.distance > lb_[prev.from]) {
         lb_[prev.from] = lb_[x] - prev.distance;
         ++work_;
-        if (!in_queue_[prev.from]) {
-          in_queue_[prev.from] = 1;
-          queue_.push_back(prev.from);
-        }
+        Enqueue(prev.from);
       }
     }
-    if (head > 4096 && head * 2 > queue_.size()) {
-      queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(head) + 1);
-      head = static_cast<size_t>(-1);
-    }
-  }
-  queue_.clear();
+  });
   ROVERLOOP_CHECK(lb_[kOrigin] == 0 && ub_[kOrigin] == 0);
+}
+
+template <typename Relax>
+void TemporalNetwork::Drain(const std::vector<PointId>& initial, Relax relax) {
+  ring_.assign(initial.begin(), initial.end());
+  ring_.resize(std::max<size_t>(initial.size() + 1, 16));
+  ring_head_ = 0;
+  ring_size_ = initial.size();
+  for (PointId p : initial) in_queue_[p] = 1;
+  while (ring_size_ > 0) {
+    const PointId x = ring_[ring_head_];
+    ring_head_ = (ring_head_ + 1) % ring_.size();
+    --ring_size_;
+    in_queue_[x] = 0;
+    relax(x);
+  }
+}
+
+void TemporalNetwork::Enqueue(PointId p) {
+  if (in_queue_[p]) return;
+  in_queue_[p] = 1;
+  // Each point is queued at most once at a time, so num_points() + 1 slots suffice.
+  ring_[(ring_head_ + ring_size_) % ring_.size()] = p;
+  ++ring_size_;
 }
 
 TemporalNetwork MakeTemporalNetwork(const Model& model, bool* consistent) {

@@ -40,6 +40,11 @@ class TemporalNetwork {
   /// never makes the network inconsistent.
   void Retract(std::span<const EdgeId> edges);
 
+  /// Lowers the horizon to `horizon` (every point at or before it) and propagates.
+  /// Returns false, leaving the network as it was, when some point cannot meet it.
+  /// A horizon above the current one is ignored.
+  bool TightenHorizon(Time horizon);
+
   /// Earliest time of `p`: the earliest-start schedule is all the lbs.
   Time lb(PointId p) const { return lb_[p]; }
   /// Latest time of `p`.
@@ -59,6 +64,9 @@ class TemporalNetwork {
     bool live = false;
   };
   const Edge& edge(EdgeId e) const { return edges_[e]; }
+  /// Live edges leaving `p`; an edge p -> q with lb(p) == lb(q) - distance is what
+  /// holds p's earliest time up (its support, for critical paths).
+  const std::vector<EdgeId>& out_edges(PointId p) const { return out_[p]; }
 
  private:
   struct Change {
@@ -68,10 +76,17 @@ class TemporalNetwork {
   };
   bool PropagateUpper(EdgeId e);
   bool PropagateLower(EdgeId e);
+  /// Drains queue_ forward; fails on a ub below its lb or on reaching `source`.
+  bool DrainUpper(PointId source);
   void Record(PointId p);
   void Rollback();
   void Unlink(std::vector<EdgeId>& list, EdgeId e);
   void RecomputeAll();
+  /// FIFO label correction over ring_, starting from `initial`; `relax(x)` calls
+  /// Enqueue for every point whose bound it changes.
+  template <typename Relax>
+  void Drain(const std::vector<PointId>& initial, Relax relax);
+  void Enqueue(PointId p);
 
   Time horizon_;
   std::vector<Time> lb_;
@@ -87,6 +102,10 @@ class TemporalNetwork {
   std::vector<PointId> queue_;
   std::vector<uint8_t> in_queue_;
   std::vector<Change> trail_;
+  std::vector<PointId> order_;
+  std::vector<PointId> ring_;
+  size_t ring_head_ = 0;
+  size_t ring_size_ = 0;
   std::vector<uint32_t> recorded_stamp_;
   uint32_t stamp_ = 1;
 };

@@ -1,0 +1,274 @@
+#include "core/esta.h"
+
+#include <algorithm>
+#include <limits>
+#include <set>
+
+#include "core/check.h"
+
+namespace roverloop::core {
+namespace {
+
+constexpr Time kForced = std::numeric_limits<Time>::min();
+
+// The conflicts of one earliest-start schedule, flat: conflict c owns
+// options[begin[c] .. begin[c + 1]).
+struct ConflictSet {
+  std::vector<Precedence> options;
+  std::vector<int> begin{0};
+  std::vector<int> resource;  // index into the model's unary (>= 0) or cumulative (< 0: ~i)
+
+  int size() const { return static_cast<int>(resource.size()); }
+  void Close(int resource_index) {
+    begin.push_back(static_cast<int>(options.size()));
+    resource.push_back(resource_index);
+  }
+  void Clear() {
+    options.clear();
+    begin.assign(1, 0);
+    resource.clear();
+  }
+};
+
+// Scratch reused across the steps of a pass.
+struct Scratch {
+  std::vector<int> order;
+  std::vector<int> active;
+  std::vector<int> peak;
+  std::set<std::vector<int>> seen_mcs;
+  std::vector<int> mcs;
+};
+
+Time Setup(const UnaryResource& r, size_t i, size_t j) {
+  if (!r.has_setups()) return 0;
+  return r.setup_matrix[static_cast<size_t>(r.setup_class[i])][static_cast<size_t>(r.setup_class[j])];
+}
+
+// Two activities of a unary resource conflict when, in the earliest-start schedule,
+// neither `x then y` nor `y then x` holds with its setup time (SP-PCP, Oddi et al.
+// 2009). Scanning in order of earliest start, a later activity that starts after x's
+// end plus x's largest setup cannot conflict with x, nor can any after it.
+void CollectUnary(const PartialOrderSchedule& pos, const UnaryResource& r, int index,
+                  const std::vector<Time>& largest_setup, Scratch& scratch, ConflictSet& out) {
+  const size_t n = r.activities.size();
+  auto& order = scratch.order;
+  order.resize(n);
+  for (size_t i = 0; i < n; ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const Time sa = pos.lb(StartOf(r.activities[a]));
+    const Time sb = pos.lb(StartOf(r.activities[b]));
+    return sa != sb ? sa < sb : a < b;
+  });
+  for (size_t oi = 0; oi < n; ++oi) {
+    const size_t i = static_cast<size_t>(order[oi]);
+    const ActivityId x = r.activities[i];
+    const Time x_start = pos.lb(StartOf(x));
+    const Time x_end = pos.lb(EndOf(x));
+    const Time reach = x_end + (largest_setup.empty() ? 0 : largest_setup[i]);
+    for (size_t oj = oi + 1; oj < n; ++oj) {
+      const size_t j = static_cast<size_t>(order[oj]);
+      const ActivityId y = r.activities[j];
+      const Time y_start = pos.lb(StartOf(y));
+      if (y_start >= reach) break;
+      const Time xy = Setup(r, i, j);
+      const Time yx = Setup(r, j, i);
+      if (x_end + xy <= y_start || pos.lb(EndOf(y)) + yx <= x_start) continue;
+      out.options.push_back({EndOf(x), StartOf(y), xy});
+      out.options.push_back({EndOf(y), StartOf(x), yx});
+      out.Close(index);
+    }
+  }
+}
+
+// Contention peaks of the earliest-start profile and Minimal Critical Sets sampled
+// from them (Cesta, Oddi & Smith 2002, sec. 3). Peak members sorted by decreasing
+// demand make the first over-committing prefix from any index minimal: dropping any
+// member removes at least the demand of the last one added.
+void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource& r, int index,
+                       McsSampling sampling, Scratch& scratch, ConflictSet& out) {
+  const size_t n = r.uses.size();
+  auto& order = scratch.order;
+  order.clear();
+  for (size_t u = 0; u < n; ++u) {
+    if (r.uses[u].amount > 0 && pos.lb(r.uses[u].to) > pos.lb(r.uses[u].from)) {
+      order.push_back(static_cast<int>(u));
+    }
+  }
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const Time sa = pos.lb(r.uses[a].from);
+    const Time sb = pos.lb(r.uses[b].from);
+    return sa != sb ? sa < sb : a < b;
+  });
+  auto& active = scratch.active;
+  active.clear();
+  scratch.seen_mcs.clear();
+  auto by_demand = [&](int a, int b) {
+    return r.uses[a].amount != r.uses[b].amount ? r.uses[a].amount > r.uses[b].amount : a < b;
+  };
+  auto emit = [&](std::vector<int>& mcs) {
+    std::vector<int> key = mcs;
+    std::sort(key.begin(), key.end());
+    if (!scratch.seen_mcs.insert(key).second) return;
+    for (int a : mcs) {
+      for (int b : mcs) {
+        if (a == b) continue;
+        out.options.push_back({r.uses[a].to, r.uses[b].from, 0});
+      }
+    }
+    out.Close(index);
+  };
+  for (size_t k = 0; k < order.size(); ++k) {
+    const Time t = pos.lb(r.uses[order[k]].from);
+    active.erase(std::remove_if(active.begin(), active.end(),
+                                [&](int u) { return pos.lb(r.uses[u].to) <= t; }),
+                 active.end());
+    active.push_back(order[k]);
+    // Only the last use starting at t opens a peak, with all uses active at t.
+    if (k + 1 < order.size() && pos.lb(r.uses[order[k + 1]].from) == t) continue;
+    int64_t demand = 0;
+    for (int u : active) demand += r.uses[u].amount;
+    if (demand <= r.capacity) continue;
+    auto& peak = scratch.peak;
+    peak = active;
+    std::sort(peak.begin(), peak.end(), by_demand);
+    auto& mcs = scratch.mcs;
+    for (size_t i = 0; i < peak.size(); ++i) {
+      const size_t j_end = sampling == McsSampling::kQuadratic ? peak.size() : i + 2;
+      bool any = false;
+      for (size_t j = i + 1; j < j_end && j <= peak.size(); ++j) {
+        mcs.assign(1, peak[i]);
+        int64_t sum = r.uses[peak[i]].amount;
+        if (sum > r.capacity) break;  // one use alone over capacity: no precedence helps
+        for (size_t m = j; m < peak.size(); ++m) {
+          mcs.push_back(peak[m]);
+          sum += r.uses[peak[m]].amount;
+          if (sum > r.capacity) break;
+        }
+        if (sum <= r.capacity) break;
+        any = true;
+        emit(mcs);
+      }
+      if (!any) break;
+    }
+  }
+}
+
+void CollectAll(const PartialOrderSchedule& pos, McsSampling sampling,
+                const std::vector<std::vector<Time>>& largest_setups, Scratch& scratch,
+                ConflictSet& out) {
+  out.Clear();
+  const Model& model = pos.model();
+  for (size_t r = 0; r < model.unary_resources.size(); ++r) {
+    CollectUnary(pos, model.unary_resources[r], static_cast<int>(r), largest_setups[r], scratch, out);
+  }
+  for (size_t r = 0; r < model.cumulative_resources.size(); ++r) {
+    CollectCumulative(pos, model.cumulative_resources[r], ~static_cast<int>(r), sampling, scratch,
+                      out);
+  }
+}
+
+std::vector<std::vector<Time>> CalcLargestSetups(const Model& model) {
+  std::vector<std::vector<Time>> largest(model.unary_resources.size());
+  for (size_t r = 0; r < model.unary_resources.size(); ++r) {
+    const UnaryResource& res = model.unary_resources[r];
+    if (!res.has_setups()) continue;
+    largest[r].resize(res.activities.size(), 0);
+    for (size_t i = 0; i < res.activities.size(); ++i) {
+      for (size_t j = 0; j < res.activities.size(); ++j) {
+        largest[r][i] = std::max(largest[r][i], Setup(res, i, j));
+      }
+    }
+  }
+  return largest;
+}
+
+const std::string& ResourceName(const Model& model, int resource) {
+  return resource >= 0 ? model.unary_resources[static_cast<size_t>(resource)].name
+                       : model.cumulative_resources[static_cast<size_t>(~resource)].name;
+}
+
+Time Slack(const PartialOrderSchedule& pos, const Precedence& p) {
+  return pos.ub(p.to) - pos.lb(p.from) - p.lag;
+}
+
+}  // namespace
+
+std::vector<ResourceConflict> CalcResourceConflicts(const PartialOrderSchedule& schedule,
+                                                    McsSampling sampling) {
+  Scratch scratch;
+  ConflictSet set;
+  CollectAll(schedule, sampling, CalcLargestSetups(schedule.model()), scratch, set);
+  std::vector<ResourceConflict> conflicts(static_cast<size_t>(set.size()));
+  for (int c = 0; c < set.size(); ++c) {
+    conflicts[c].options.assign(set.options.begin() + set.begin[c], set.options.begin() + set.begin[c + 1]);
+    conflicts[c].resource = ResourceName(schedule.model(), set.resource[c]);
+  }
+  return conflicts;
+}
+
+EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, Prng* prng) {
+  ROVERLOOP_CHECK(options.randomization <= 0.0 || prng != nullptr);
+  const Model& model = schedule.model();
+  ROVERLOOP_CHECK(model.reservoirs.empty());  // reservoirs are levelled by the robot planner
+  const std::vector<std::vector<Time>> largest_setups = CalcLargestSetups(model);
+  Scratch scratch;
+  ConflictSet conflicts;
+  std::vector<std::pair<Time, int>> ranked;  // (slack, option) of the chosen conflict
+  EstaResult result;
+  while (result.steps < options.max_steps) {
+    CollectAll(schedule, options.sampling, largest_setups, scratch, conflicts);
+    if (conflicts.size() == 0) {
+      result.solved = true;
+      return result;
+    }
+    // Most constrained conflict: the one whose best ordering keeps the least slack;
+    // one with a single feasible ordering comes first (Cesta et al. 2002, sec. 4).
+    int chosen = -1;
+    Time chosen_key = std::numeric_limits<Time>::max();
+    for (int c = 0; c < conflicts.size(); ++c) {
+      Time best = std::numeric_limits<Time>::min();
+      int feasible = 0;
+      for (int o = conflicts.begin[c]; o < conflicts.begin[c + 1]; ++o) {
+        const Time slack = Slack(schedule, conflicts.options[o]);
+        if (slack >= 0) ++feasible;
+        best = std::max(best, slack);
+      }
+      const Time key = feasible == 1 ? kForced : best;
+      if (key < chosen_key) {
+        chosen_key = key;
+        chosen = c;
+      }
+    }
+    const bool random_step = options.randomization > 0.0 && chosen_key != kForced &&
+                             prng->Bernoulli(options.randomization);
+    if (random_step) chosen = static_cast<int>(prng->UniformInt(0, conflicts.size() - 1));
+    // Least constraining ordering: the one that keeps the most slack first.
+    ranked.clear();
+    for (int o = conflicts.begin[chosen]; o < conflicts.begin[chosen + 1]; ++o) {
+      const Time slack = Slack(schedule, conflicts.options[o]);
+      if (slack >= 0) ranked.push_back({-slack, o});
+    }
+    std::sort(ranked.begin(), ranked.end());
+    if (random_step && ranked.size() > 1) {
+      std::swap(ranked[0], ranked[static_cast<size_t>(prng->UniformInt(0, static_cast<int64_t>(ranked.size()) - 1))]);
+    }
+    bool posted = false;
+    for (const auto& [negative_slack, o] : ranked) {
+      if (schedule.Post(conflicts.options[o])) {
+        posted = true;
+        break;
+      }
+    }
+    if (!posted) {
+      result.dead_end = "every ordering of a conflict on '" +
+                        ResourceName(model, conflicts.resource[chosen]) +
+                        "' makes the temporal network inconsistent";
+      return result;
+    }
+    ++result.steps;
+  }
+  result.dead_end = "the step limit of one pass was reached";
+  return result;
+}
+
+}  // namespace roverloop::core

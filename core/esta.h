@@ -1,0 +1,64 @@
+#pragma once
+/// ESTA, the Earliest Start Time Algorithm (Cesta, Oddi & Smith 2002), extended to
+/// unary resources with sequence-dependent setup times (SP-PCP, Oddi et al. 2009):
+/// repeatedly take the earliest-start schedule of a PartialOrderSchedule, find its
+/// resource conflicts, and post the precedence that levels the most urgent one, until
+/// the earliest-start schedule satisfies every resource.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/partial_order_schedule.h"
+#include "core/random.h"
+
+namespace roverloop::core {
+
+/// How Minimal Critical Sets are drawn from a contention peak of a cumulative resource.
+enum class McsSampling {
+  /// Peak activities by decreasing demand; from each start index, the first prefix
+  /// that over-commits.
+  kLinear,
+  /// The same from each pair of activities.
+  kQuadratic,
+};
+
+struct EstaOptions {
+  McsSampling sampling = McsSampling::kLinear;
+  /// Probability, at each step, of resolving a random conflict (with a random feasible
+  /// ordering) instead of the most urgent one. 0 gives the deterministic ESTA; a small
+  /// value diversifies restarts on problems where ESTA dead-ends.
+  double randomization = 0.0;
+  /// Upper bound on precedences posted in one pass (a deterministic work limit).
+  int64_t max_steps = int64_t{1} << 40;
+};
+
+/// What one pass did.
+struct EstaResult {
+  /// True when the earliest-start schedule now satisfies every resource.
+  bool solved = false;
+  /// Precedences posted by this pass.
+  int64_t steps = 0;
+  /// When not solved: why, naming the conflict that could not be resolved.
+  std::string dead_end;
+};
+
+/// One resource conflict of the earliest-start schedule and the precedences, any one
+/// of which resolves it. For a unary resource the conflict is a pair of activities; for
+/// a cumulative one a Minimal Critical Set.
+struct ResourceConflict {
+  std::vector<Precedence> options;
+  std::string resource;
+};
+
+/// The conflicts of the current earliest-start schedule on every resource.
+/// Reservoirs are not covered here.
+std::vector<ResourceConflict> CalcResourceConflicts(const PartialOrderSchedule& schedule,
+                                                    McsSampling sampling);
+
+/// Runs ESTA on `schedule` (which keeps the precedences posted). On a dead end the
+/// schedule keeps what was posted up to it; callers restore a copy. `prng` is used
+/// only when options.randomization > 0 (it may then not be null).
+EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, Prng* prng);
+
+}  // namespace roverloop::core

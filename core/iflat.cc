@@ -1,0 +1,132 @@
+#include "core/iflat.h"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+
+#include "core/check.h"
+
+namespace roverloop::core {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+Time CalcMakespanLowerBound(const PartialOrderSchedule& pos) {
+  const Model& model = pos.model();
+  Time bound = pos.CalcMakespan();
+  const Time horizon = pos.network().horizon();
+  for (const UnaryResource& r : model.unary_resources) {
+    if (r.activities.empty()) continue;
+    Time head = std::numeric_limits<Time>::max();
+    Time tail = std::numeric_limits<Time>::max();
+    Time work = 0;
+    for (ActivityId a : r.activities) {
+      head = std::min(head, pos.lb(StartOf(a)));
+      tail = std::min(tail, horizon - pos.ub(EndOf(a)));
+      work += model.activities[a].duration;
+    }
+    bound = std::max(bound, head + work + tail);
+  }
+  return bound;
+}
+
+SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
+  const Clock::time_point start = Clock::now();
+  SolveResult result;
+  StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(model);
+  if (!made.ok()) {
+    result.message = made.status().message();
+    return result;
+  }
+  const PartialOrderSchedule empty = std::move(made).value();
+  result.lower_bound = std::max(CalcMakespanLowerBound(empty), options.target_makespan);
+  Prng prng(Prng::DeriveSeed(options.seed, 1));
+  auto out_of_time = [&] {
+    return options.time_limit_s > 0.0 && SecondsSince(start) >= options.time_limit_s;
+  };
+
+  // First solution: the deterministic ESTA, then randomized restarts if it dead-ends.
+  PartialOrderSchedule current = empty;
+  EstaResult pass = RunEsta(current, options.esta, nullptr);
+  EstaOptions restart = options.esta;
+  restart.randomization = std::max(restart.randomization, 0.1);
+  for (int64_t attempt = 0; !pass.solved && attempt < options.initial_attempts; ++attempt) {
+    if (out_of_time()) {
+      result.hit_time_limit = true;
+      break;
+    }
+    current = empty;
+    pass = RunEsta(current, restart, &prng);
+  }
+  if (!pass.solved) {
+    result.message = "no schedule found: " + pass.dead_end;
+    result.seconds = SecondsSince(start);
+    return result;
+  }
+  result.found = true;
+  result.schedule = current.EarliestSchedule();
+  result.first_makespan = result.schedule.makespan;
+  result.seconds_to_best = SecondsSince(start);
+
+  // From here on the horizon follows the best makespan plus a margin: slacks then
+  // measure room under a meaningful deadline, while the walk may still accept somewhat
+  // worse schedules (a margin of 0 makes it stall on plateaus; measured on ft10, la40,
+  // abz7, 0.1 did best).
+  auto deadline = [&](Time makespan) {
+    return makespan + static_cast<Time>(options.horizon_margin * static_cast<double>(makespan));
+  };
+  ROVERLOOP_CHECK(current.TightenHorizon(deadline(result.schedule.makespan)));
+  PartialOrderSchedule accepted = current;
+  int64_t fails = 0;
+  while (fails < options.max_fail && result.iterations < options.max_iterations &&
+         result.schedule.makespan > result.lower_bound) {
+    if (out_of_time()) {
+      result.hit_time_limit = true;
+      break;
+    }
+    ++result.iterations;
+    for (int round = 0; round < options.relax_rounds; ++round) {
+      std::vector<int> retract;
+      for (int i : current.CriticalPosted(prng)) {
+        if (prng.Bernoulli(options.relax_probability)) retract.push_back(i);
+      }
+      current.Retract(retract);
+    }
+    pass = RunEsta(current, options.esta, nullptr);
+    if (!pass.solved) {
+      current = accepted;
+      ++fails;
+      continue;
+    }
+    const Time makespan = current.CalcMakespan();
+    if (makespan < result.schedule.makespan) {
+      ROVERLOOP_CHECK(current.TightenHorizon(deadline(makespan)));
+      result.schedule = current.EarliestSchedule();
+      result.iteration_of_best = result.iterations;
+      result.seconds_to_best = SecondsSince(start);
+      fails = 0;
+    } else {
+      ++fails;
+    }
+    accepted = current;
+  }
+  result.seconds = SecondsSince(start);
+  if (result.hit_time_limit) {
+    result.message = "stopped at the time limit";
+  } else if (result.schedule.makespan <= result.lower_bound) {
+    result.message = "optimal: the makespan meets the lower bound";
+  } else if (fails >= options.max_fail) {
+    result.message = "stopped after max_fail iterations without improvement";
+  } else {
+    result.message = "stopped at the iteration limit";
+  }
+  return result;
+}
+
+}  // namespace roverloop::core

@@ -1,0 +1,65 @@
+#pragma once
+/// Iterative flattening, IFLAT (Cesta, Oddi & Smith 2000; Oddi, Cesta, Policella &
+/// Smith 2010): from an ESTA solution, repeatedly retract part of the solver-posted
+/// precedences on the critical path and flatten again with ESTA, keeping the best
+/// makespan, until MaxFail iterations in a row bring no improvement.
+
+#include <cstdint>
+#include <string>
+
+#include "core/esta.h"
+#include "core/model.h"
+
+namespace roverloop::core {
+
+struct IflatOptions {
+  /// Seed of the run: relaxations draw from Prng(Prng::DeriveSeed(seed, 1)).
+  uint64_t seed = 1;
+  /// Probability of retracting each solver precedence on the critical path.
+  double relax_probability = 0.2;
+  /// Relaxations (each on the then-current critical path) before each flattening, as
+  /// in Michel & Van Hentenryck's IRelax.
+  int relax_rounds = 2;
+  /// Stop after this many iterations in a row without a better makespan.
+  int64_t max_fail = 5000;
+  /// Deterministic work limit: at most this many iterations in all.
+  int64_t max_iterations = int64_t{1} << 40;
+  /// A safety net in wall-clock seconds (0: none). A run that hits it says so; its
+  /// result then depends on the machine's speed.
+  double time_limit_s = 0.0;
+  /// Stop as soon as the makespan reaches this value (e.g. a known lower bound).
+  Time target_makespan = 0;
+  /// After the first schedule, the horizon is (1 + margin) x the best makespan.
+  double horizon_margin = 0.1;
+  /// Attempts of a randomized ESTA when the first, deterministic pass dead-ends.
+  int64_t initial_attempts = 200;
+  EstaOptions esta;
+};
+
+/// The result of a solve.
+struct SolveResult {
+  /// True when a schedule satisfying every constraint was found.
+  bool found = false;
+  Schedule schedule;
+  /// The makespan of the first schedule (one ESTA pass), for comparison.
+  Time first_makespan = 0;
+  /// A lower bound on the makespan (CalcMakespanLowerBound).
+  Time lower_bound = 0;
+  int64_t iterations = 0;
+  int64_t iteration_of_best = 0;
+  /// Wall seconds to the best schedule (reporting only).
+  double seconds_to_best = 0.0;
+  double seconds = 0.0;
+  bool hit_time_limit = false;
+  /// Why the run stopped, or why no schedule was found.
+  std::string message;
+};
+
+/// Solves `model` for minimum makespan with ESTA then IFLAT.
+SolveResult SolveIflat(const Model& model, const IflatOptions& options);
+
+/// A lower bound on the makespan: the longest path of the temporal constraints alone,
+/// and for each unary resource its least head plus its total work plus its least tail.
+Time CalcMakespanLowerBound(const PartialOrderSchedule& unflattened);
+
+}  // namespace roverloop::core

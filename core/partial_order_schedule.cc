@@ -1,0 +1,117 @@
+#include "core/partial_order_schedule.h"
+
+#include <algorithm>
+
+#include "core/check.h"
+
+namespace roverloop::core {
+
+StatusOr<PartialOrderSchedule> PartialOrderSchedule::Make(const Model& model) {
+  for (const CumulativeResource& r : model.cumulative_resources) {
+    for (const ResourceUse& use : r.uses) {
+      if (use.amount > r.capacity) {
+        return Status::Error("cumulative '" + r.name + "': a use needs " +
+                             std::to_string(use.amount) + " units but the capacity is " +
+                             std::to_string(r.capacity) + ": no schedule can hold it");
+      }
+    }
+  }
+  bool consistent = false;
+  TemporalNetwork network = MakeTemporalNetwork(model, &consistent);
+  if (!consistent) {
+    return Status::Error("the temporal constraints of '" + model.name +
+                         "' are inconsistent within the horizon " +
+                         std::to_string(network.horizon()) +
+                         ": no schedule satisfies them");
+  }
+  return PartialOrderSchedule(&model, std::move(network));
+}
+
+bool PartialOrderSchedule::Post(const Precedence& precedence) {
+  ROVERLOOP_CHECK(precedence.from != precedence.to);
+  const EdgeId edge = network_.Post(precedence.to, precedence.from, -precedence.lag);
+  if (edge == kNoEdge) return false;
+  if (static_cast<size_t>(edge) >= posted_of_edge_.size()) {
+    posted_of_edge_.resize(static_cast<size_t>(edge) + 1, -1);
+  }
+  posted_of_edge_[edge] = static_cast<int>(posted_.size());
+  posted_.push_back({precedence, edge});
+  return true;
+}
+
+void PartialOrderSchedule::Retract(std::span<const int> indices) {
+  if (indices.empty()) return;
+  std::vector<EdgeId> edges;
+  std::vector<uint8_t> gone(posted_.size(), 0);
+  for (int i : indices) {
+    ROVERLOOP_CHECK(i >= 0 && i < num_posted() && !gone[i]);
+    gone[i] = 1;
+    edges.push_back(posted_[i].edge);
+    posted_of_edge_[posted_[i].edge] = -1;
+  }
+  network_.Retract(edges);
+  size_t kept = 0;
+  for (size_t i = 0; i < posted_.size(); ++i) {
+    if (gone[i]) continue;
+    posted_[kept] = posted_[i];
+    posted_of_edge_[posted_[kept].edge] = static_cast<int>(kept);
+    ++kept;
+  }
+  posted_.resize(kept);
+}
+
+Time PartialOrderSchedule::CalcMakespan() const {
+  Time makespan = 0;
+  for (ActivityId a = 0; a < static_cast<ActivityId>(model_->activities.size()); ++a) {
+    makespan = std::max(makespan, network_.lb(EndOf(a)));
+  }
+  return makespan;
+}
+
+Schedule PartialOrderSchedule::EarliestSchedule() const {
+  Schedule schedule;
+  schedule.start.resize(model_->activities.size());
+  for (ActivityId a = 0; a < static_cast<ActivityId>(model_->activities.size()); ++a) {
+    schedule.start[a] = network_.lb(StartOf(a));
+  }
+  schedule.makespan = CalcMakespan();
+  return schedule;
+}
+
+std::vector<int> PartialOrderSchedule::CriticalPosted(Prng& prng) const {
+  std::vector<int> critical;
+  const ActivityId n = static_cast<ActivityId>(model_->activities.size());
+  if (n == 0) return critical;
+  PointId point = kOrigin;
+  Time latest = -1;
+  for (ActivityId a = 0; a < n; ++a) {
+    if (network_.lb(EndOf(a)) > latest) {
+      latest = network_.lb(EndOf(a));
+      point = EndOf(a);
+    }
+  }
+  std::vector<uint8_t> visited(static_cast<size_t>(network_.num_points()), 0);
+  std::vector<EdgeId> supports;
+  while (point != kOrigin && network_.lb(point) > 0 && !visited[point]) {
+    visited[point] = 1;
+    supports.clear();
+    for (EdgeId e : network_.out_edges(point)) {
+      const TemporalNetwork::Edge& edge = network_.edge(e);
+      if (!visited[edge.to] && network_.lb(edge.to) - edge.distance == network_.lb(point)) {
+        supports.push_back(e);
+      }
+    }
+    if (supports.empty()) break;  // held up only by the origin (a release time)
+    const EdgeId chosen =
+        supports.size() == 1
+            ? supports[0]
+            : supports[static_cast<size_t>(prng.UniformInt(0, static_cast<int64_t>(supports.size()) - 1))];
+    if (static_cast<size_t>(chosen) < posted_of_edge_.size() && posted_of_edge_[chosen] >= 0) {
+      critical.push_back(posted_of_edge_[chosen]);
+    }
+    point = network_.edge(chosen).to;
+  }
+  return critical;
+}
+
+}  // namespace roverloop::core

@@ -1,0 +1,70 @@
+#pragma once
+/// A partial-order schedule under Precedence Constraint Posting: the temporal network
+/// of a Model plus the precedences the solver has posted on top of it, which can be
+/// retracted (IFLAT) without touching the problem's own constraints.
+
+#include <span>
+#include <vector>
+
+#include "core/model.h"
+#include "core/random.h"
+#include "core/status.h"
+#include "core/temporal_network.h"
+
+namespace roverloop::core {
+
+/// A solver-posted precedence `t(to) - t(from) >= lag`.
+struct Precedence {
+  PointId from = kOrigin;
+  PointId to = kOrigin;
+  Time lag = 0;
+};
+
+class PartialOrderSchedule {
+ public:
+  /// The network of `model` with no solver precedence. Error when the model's own
+  /// temporal constraints are inconsistent within its horizon.
+  static StatusOr<PartialOrderSchedule> Make(const Model& model);
+
+  const Model& model() const { return *model_; }
+  const TemporalNetwork& network() const { return network_; }
+
+  /// Posts a solver precedence. Returns false (and changes nothing) when it would make
+  /// the network inconsistent.
+  bool Post(const Precedence& precedence);
+  /// Lowers the horizon (TemporalNetwork::TightenHorizon); false when it cannot be met.
+  bool TightenHorizon(Time horizon) { return network_.TightenHorizon(horizon); }
+  int num_posted() const { return static_cast<int>(posted_.size()); }
+  const Precedence& posted(int i) const { return posted_[i].precedence; }
+  /// Retracts the solver precedences at `indices` (into posted()); the others keep
+  /// their relative order.
+  void Retract(std::span<const int> indices);
+
+  /// Earliest time of a point / of an activity's start and end.
+  Time lb(PointId p) const { return network_.lb(p); }
+  Time ub(PointId p) const { return network_.ub(p); }
+  /// The latest earliest end of all activities.
+  Time CalcMakespan() const;
+  /// The earliest-start schedule (every start at its lb).
+  Schedule EarliestSchedule() const;
+
+  /// The solver precedences on one critical path of the earliest-start schedule: walk
+  /// back from the latest end along constraints that hold each earliest time up;
+  /// where several do, `prng` picks one. Returns indices into posted().
+  std::vector<int> CriticalPosted(Prng& prng) const;
+
+ private:
+  struct Posted {
+    Precedence precedence;
+    EdgeId edge = kNoEdge;
+  };
+  PartialOrderSchedule(const Model* model, TemporalNetwork network)
+      : model_(model), network_(std::move(network)) {}
+
+  const Model* model_;
+  TemporalNetwork network_;
+  std::vector<Posted> posted_;
+  std::vector<int> posted_of_edge_;  // EdgeId -> index in posted_, or -1
+};
+
+}  // namespace roverloop::core
