@@ -1,0 +1,336 @@
+#include "core/validator.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <numeric>
+#include <string>
+#include <tuple>
+#include <utility>
+
+namespace roverloop::core {
+namespace {
+
+// Checks one model against one schedule; every finding goes to `report_`.
+class ScheduleChecker {
+ public:
+  ScheduleChecker(const Model& model, const Schedule& schedule)
+      : model_(model), start_(schedule.start) {}
+
+  // False (and a violation) when the schedule cannot be checked at all.
+  bool CheckShape() {
+    if (start_.size() != model_.activities.size()) {
+      Add("schedule", "schedule: " + std::to_string(start_.size()) + " start times for " +
+                          std::to_string(model_.activities.size()) + " activities");
+      return false;
+    }
+    // Keeps all later arithmetic on times far from overflow.
+    bool ok = true;
+    for (size_t a = 0; a < start_.size(); ++a) {
+      if (start_[a] < -kNoBound || start_[a] > kNoBound) {
+        Add("schedule", "schedule: " + Name(static_cast<ActivityId>(a)) + " starts at " +
+                            std::to_string(start_[a]) + ", outside [-" + std::to_string(kNoBound) +
+                            ", " + std::to_string(kNoBound) + "]");
+        ok = false;
+      }
+    }
+    return ok;
+  }
+
+  void CheckHorizon() {
+    for (size_t i = 0; i < start_.size(); ++i) {
+      const ActivityId a = static_cast<ActivityId>(i);
+      if (Start(a) < 0) {
+        Add("horizon", "horizon: " + Name(a) + " starts at " + std::to_string(Start(a)) + " < 0");
+      } else if (model_.horizon > 0 && End(a) > model_.horizon) {
+        Add("horizon", "horizon: " + Name(a) + " " + Interval(a) + " ends after the horizon " +
+                           std::to_string(model_.horizon));
+      }
+    }
+  }
+
+  void CheckTemporal() {
+    for (size_t i = 0; i < model_.constraints.size(); ++i) {
+      const TemporalConstraint& c = model_.constraints[i];
+      const std::string constraint = "temporal[" + std::to_string(i) + "]";
+      if (!PointExists(c.from) || !PointExists(c.to)) {
+        Add("model", "model: " + constraint + " refers to point " +
+                         std::to_string(PointExists(c.from) ? c.to : c.from) +
+                         ", which does not exist");
+        continue;
+      }
+      const bool has_lo = c.lo > -kNoBound;
+      const bool has_hi = c.hi < kNoBound;
+      const Time d = TimeOf(c.to) - TimeOf(c.from);
+      if ((has_lo && d < c.lo) || (has_hi && d > c.hi)) {
+        std::string text = "temporal: ";
+        if (has_lo) text += std::to_string(c.lo) + " <= ";
+        text += "t(" + PointName(model_, c.to) + ") - t(" + PointName(model_, c.from) + ")";
+        if (has_hi) text += " <= " + std::to_string(c.hi);
+        Add(constraint, text + " violated: " + std::to_string(d));
+      }
+    }
+  }
+
+  void CheckUnary() {
+    for (const UnaryResource& r : model_.unary_resources) {
+      const std::string constraint = "unary '" + r.name + "'";
+      if (!ActivitiesExist(constraint, r.activities)) continue;
+      const size_t n = r.activities.size();
+      // Every pair: no two activities overlap.
+      for (size_t i = 0; i < n; ++i) {
+        for (size_t j = i + 1; j < n; ++j) {
+          ActivityId x = r.activities[i];
+          ActivityId y = r.activities[j];
+          if (std::make_pair(Start(y), y) < std::make_pair(Start(x), x)) std::swap(x, y);
+          if (Overlap(x, y)) {
+            Add(constraint, constraint + ": " + Name(x) + " " + Interval(x) + " overlaps " +
+                                Name(y) + " " + Interval(y));
+          }
+        }
+      }
+      if (r.has_setups() && SetupsWellFormed(constraint, r)) CheckSetups(constraint, r);
+    }
+  }
+
+  void CheckCumulative() {
+    for (const CumulativeResource& r : model_.cumulative_resources) {
+      const std::string constraint = "cumulative '" + r.name + "'";
+      bool ok = true;
+      for (const ResourceUse& use : r.uses) {
+        if (!PointExists(use.from) || !PointExists(use.to)) {
+          Add("model", "model: " + constraint + " has a use of point " +
+                           std::to_string(PointExists(use.from) ? use.to : use.from) +
+                           ", which does not exist");
+          ok = false;
+        }
+      }
+      if (!ok) continue;
+      // The level only rises where a use begins: check it at every such time.
+      std::vector<Time> begins;
+      for (const ResourceUse& use : r.uses) {
+        if (TimeOf(use.from) < TimeOf(use.to)) begins.push_back(TimeOf(use.from));
+      }
+      std::sort(begins.begin(), begins.end());
+      begins.erase(std::unique(begins.begin(), begins.end()), begins.end());
+      for (Time t : begins) {
+        int64_t demand = 0;
+        std::string holders;
+        for (const ResourceUse& use : r.uses) {
+          if (TimeOf(use.from) <= t && t < TimeOf(use.to)) {
+            demand += use.amount;
+            holders += (holders.empty() ? "" : ", ") + UseName(use);
+          }
+        }
+        if (demand > r.capacity) {
+          Add(constraint, constraint + " at t=" + std::to_string(t) + ": demand " +
+                              std::to_string(demand) + " > capacity " + std::to_string(r.capacity) +
+                              " (" + holders + ")");
+        }
+      }
+    }
+  }
+
+  void CheckReservoirs() {
+    for (const Reservoir& r : model_.reservoirs) {
+      const std::string constraint = "reservoir '" + r.name + "'";
+      bool ok = true;
+      for (const ReservoirConsumption& c : r.consumptions) {
+        if (!PointExists(c.at)) {
+          Add("model", "model: " + constraint + " has a consumption at point " +
+                           std::to_string(c.at) + ", which does not exist");
+          ok = false;
+        }
+      }
+      if (!ok) continue;
+      // Consumptions by time, ties in model order (the order stated in the header).
+      std::vector<size_t> order(r.consumptions.size());
+      std::iota(order.begin(), order.end(), size_t{0});
+      auto time_of = [&](size_t i) { return std::max<Time>(0, TimeOf(r.consumptions[i].at)); };
+      std::stable_sort(order.begin(), order.end(),
+                       [&](size_t a, size_t b) { return time_of(a) < time_of(b); });
+      int64_t level = r.initial;
+      Time now = 0;
+      for (size_t i : order) {
+        const ReservoirConsumption& c = r.consumptions[i];
+        const Time t = time_of(i);
+        level = Produce(r, level, t - now);
+        now = t;
+        level -= c.amount;
+        if (level < r.floor) {
+          const std::string name = c.name.empty() ? PointName(model_, c.at) : c.name;
+          Add(constraint, constraint + " at t=" + std::to_string(t) + " after '" + name +
+                              "': level " + std::to_string(level) + " < floor " +
+                              std::to_string(r.floor));
+        }
+      }
+    }
+  }
+
+  // Returns the recomputed makespan; a different claimed one is a violation.
+  Time CheckMakespan(Time claimed) {
+    const Time makespan = CalcMakespan(model_, start_);
+    if (claimed != makespan) {
+      std::string last;
+      for (size_t a = 0; a < start_.size(); ++a) {
+        if (End(static_cast<ActivityId>(a)) == makespan) {
+          last = " (" + Name(static_cast<ActivityId>(a)) + ")";
+          break;
+        }
+      }
+      Add("makespan", "makespan: the schedule says " + std::to_string(claimed) +
+                          ", but the latest end is " + std::to_string(makespan) + last);
+    }
+    return makespan;
+  }
+
+  std::vector<Violation> TakeViolations() { return std::move(violations_); }
+
+ private:
+  void Add(std::string constraint, std::string message) {
+    violations_.push_back({std::move(constraint), std::move(message)});
+  }
+
+  bool PointExists(PointId p) const { return p >= 0 && p < model_.num_points(); }
+  Time Start(ActivityId a) const { return start_[static_cast<size_t>(a)]; }
+  Time End(ActivityId a) const {
+    return Start(a) + model_.activities[static_cast<size_t>(a)].duration;
+  }
+  Time TimeOf(PointId p) const {
+    if (p == kOrigin) return 0;
+    return IsStart(p) ? Start(ActivityOf(p)) : End(ActivityOf(p));
+  }
+  std::string Name(ActivityId a) const {
+    const std::string& name = model_.activities[static_cast<size_t>(a)].name;
+    return name.empty() ? "activity " + std::to_string(a) : name;
+  }
+  std::string Interval(ActivityId a) const {
+    return "[" + std::to_string(Start(a)) + ", " + std::to_string(End(a)) + ")";
+  }
+  // Half-open intervals intersect (a zero-duration activity strictly inside another
+  // overlaps it; two at the same time do not).
+  bool Overlap(ActivityId x, ActivityId y) const { return Start(x) < End(y) && Start(y) < End(x); }
+  std::string UseName(const ResourceUse& use) const {
+    if (!use.name.empty()) return use.name;
+    if (use.from != kOrigin && use.to != kOrigin && ActivityOf(use.from) == ActivityOf(use.to)) {
+      return Name(ActivityOf(use.from));
+    }
+    return PointName(model_, use.from) + ".." + PointName(model_, use.to);
+  }
+
+  // The level after `duration` time units of production from `level`, capped at the
+  // ceiling; a level already above the ceiling stays (it is not drained).
+  static int64_t Produce(const Reservoir& r, int64_t level, Time duration) {
+    if (r.production_per_unit <= 0 || duration <= 0 || level >= r.ceiling) return level;
+    const int64_t room = r.ceiling - level;
+    if (duration >= (room + r.production_per_unit - 1) / r.production_per_unit) return r.ceiling;
+    return level + r.production_per_unit * duration;
+  }
+
+  bool ActivitiesExist(const std::string& constraint, const std::vector<ActivityId>& ids) {
+    for (ActivityId a : ids) {
+      if (a < 0 || static_cast<size_t>(a) >= model_.activities.size()) {
+        Add("model", "model: " + constraint + " lists activity " + std::to_string(a) +
+                         ", which does not exist");
+        return false;
+      }
+    }
+    return true;
+  }
+
+  bool SetupsWellFormed(const std::string& constraint, const UnaryResource& r) {
+    const size_t classes = r.setup_matrix.size();
+    std::string problem;
+    if (r.setup_class.size() != r.activities.size()) {
+      problem = std::to_string(r.setup_class.size()) + " setup classes for " +
+                std::to_string(r.activities.size()) + " activities";
+    } else if (!r.initial_setup.empty() && r.initial_setup.size() != classes) {
+      problem = std::to_string(r.initial_setup.size()) + " initial setups for " +
+                std::to_string(classes) + " classes";
+    }
+    for (size_t f = 0; problem.empty() && f < classes; ++f) {
+      if (r.setup_matrix[f].size() != classes) {
+        problem = "setup matrix row " + std::to_string(f) + " has " +
+                  std::to_string(r.setup_matrix[f].size()) + " entries, expected " +
+                  std::to_string(classes);
+      }
+    }
+    for (size_t i = 0; problem.empty() && i < r.setup_class.size(); ++i) {
+      if (r.setup_class[i] < 0 || static_cast<size_t>(r.setup_class[i]) >= classes) {
+        problem = Name(r.activities[i]) + " has setup class " + std::to_string(r.setup_class[i]) +
+                  ", outside [0, " + std::to_string(classes) + ")";
+      }
+    }
+    if (problem.empty()) return true;
+    Add("model", "model: " + constraint + ": " + problem);
+    return false;
+  }
+
+  // Sequence-dependent setups between consecutive activities, and the initial setup
+  // of every activity. Precondition: SetupsWellFormed.
+  void CheckSetups(const std::string& constraint, const UnaryResource& r) {
+    std::vector<size_t> order(r.activities.size());
+    std::iota(order.begin(), order.end(), size_t{0});
+    std::sort(order.begin(), order.end(), [&](size_t i, size_t j) {
+      const ActivityId x = r.activities[i];
+      const ActivityId y = r.activities[j];
+      return std::make_tuple(Start(x), End(x), x) < std::make_tuple(Start(y), End(y), y);
+    });
+    const std::string where = "setup on '" + r.name + "': ";
+    for (size_t k = 0; k + 1 < order.size(); ++k) {
+      const ActivityId x = r.activities[order[k]];
+      const ActivityId y = r.activities[order[k + 1]];
+      if (Overlap(x, y)) continue;  // already reported as an overlap
+      const Time setup = r.setup_matrix[static_cast<size_t>(r.setup_class[order[k]])]
+                                       [static_cast<size_t>(r.setup_class[order[k + 1]])];
+      if (End(x) + setup > Start(y)) {
+        Add(constraint, where + Name(x) + " ends " + std::to_string(End(x)) + ", setup " +
+                            std::to_string(setup) + ", but " + Name(y) + " starts " +
+                            std::to_string(Start(y)));
+      }
+    }
+    if (r.initial_setup.empty()) return;
+    for (size_t i = 0; i < r.activities.size(); ++i) {
+      const ActivityId a = r.activities[i];
+      const int setup_class = r.setup_class[i];
+      const Time initial = r.initial_setup[static_cast<size_t>(setup_class)];
+      if (Start(a) < initial) {
+        Add(constraint, "initial setup on '" + r.name + "': " + Name(a) + " starts " +
+                            std::to_string(Start(a)) + ", but its class " +
+                            std::to_string(setup_class) + " needs an initial setup of " +
+                            std::to_string(initial));
+      }
+    }
+  }
+
+  const Model& model_;
+  const std::vector<Time>& start_;
+  std::vector<Violation> violations_;
+};
+
+}  // namespace
+
+std::string PointName(const Model& model, PointId p) {
+  if (p == kOrigin) return "origin";
+  if (p < 0 || p >= model.num_points()) return "point " + std::to_string(p);
+  const ActivityId a = ActivityOf(p);
+  const std::string& name = model.activities[static_cast<size_t>(a)].name;
+  return (name.empty() ? "activity " + std::to_string(a) : name) + (IsStart(p) ? ".start" : ".end");
+}
+
+ValidationReport ValidateSchedule(const Model& model, const Schedule& schedule) {
+  ScheduleChecker checker(model, schedule);
+  ValidationReport report;
+  if (checker.CheckShape()) {
+    checker.CheckHorizon();
+    checker.CheckTemporal();
+    checker.CheckUnary();
+    checker.CheckCumulative();
+    checker.CheckReservoirs();
+    report.makespan = checker.CheckMakespan(schedule.makespan);
+  }
+  report.violations = checker.TakeViolations();
+  report.valid = report.violations.empty();
+  return report;
+}
+
+}  // namespace roverloop::core
