@@ -1,2 +1,17 @@
-#include <cstdio>
-int main() { std::puts("roverloop"); return 0; }
+/// roverloop: one command with subcommands. See README.md for each with an example.
+
+#include <CLI/CLI.hpp>
+
+#include "cli/solve_command.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"roverloop: autonomous planetary rovers that plan, act and repair their schedules"};
+  app.require_subcommand(1);
+  roverloop::cli::AddSolveCommands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return 0;
+}
