@@ -13,7 +13,7 @@
 #include <unistd.h>
 
 #include "cli/benchmark_problem.h"
-#include "core/iflat.h"
+#include "core/solver.h"
 #include "core/validator.h"
 
 namespace roverloop::cli {
@@ -52,11 +52,11 @@ void AddSearchFlags(CLI::App& command, SolveFlags& flags) {
       ->check(CLI::PositiveNumber);
 }
 
-core::IflatOptions MakeOptions(const SolveFlags& flags) {
-  core::IflatOptions options;
+core::SolverOptions MakeOptions(const SolveFlags& flags) {
+  core::SolverOptions options;
   options.seed = flags.seed;
   options.time_limit_s = flags.time_limit_s;
-  options.max_fail = flags.max_fail;
+  options.iflat.max_fail = flags.max_fail;
   return options;
 }
 
@@ -73,7 +73,7 @@ int RunSolve(const SolveFlags& flags) {
     return 1;
   }
   const core::Model& model = problem->model;
-  const core::SolveResult result = core::SolveIflat(model, MakeOptions(flags));
+  const core::SolveResult result = core::Solve(model, MakeOptions(flags));
   std::optional<core::ValidationReport> report;
   if (result.found) report = core::ValidateSchedule(model, result.schedule);
   const bool valid = report && report->valid;
@@ -88,6 +88,7 @@ int RunSolve(const SolveFlags& flags) {
     out["lower_bound"] = result.lower_bound;
     out["first_makespan"] = result.found ? nlohmann::ordered_json(result.first_makespan) : nlohmann::ordered_json();
     out["iterations"] = result.iterations;
+    out["local_search_iterations"] = result.local_search_iterations;
     out["iteration_of_best"] = result.iteration_of_best;
     out["seconds_to_best"] = result.seconds_to_best;
     out["seed"] = flags.seed;
@@ -111,9 +112,14 @@ int RunSolve(const SolveFlags& flags) {
     } else {
       std::cout << "makespan    none\n";
     }
-    std::cout << "iterations  " << result.iterations << ", best at iteration "
-              << result.iteration_of_best << ", " << FormatSeconds(result.seconds_to_best)
-              << " s to best, " << FormatSeconds(result.seconds) << " s in all\n";
+    std::cout << "iterations  " << result.iterations << " IFLAT (best at " << result.iteration_of_best
+              << ")";
+    if (result.local_search_iterations > 0) {
+      std::cout << ", " << result.local_search_iterations << " tabu search moves"
+                << (result.improved_by_local_search ? " (improved)" : "");
+    }
+    std::cout << "; " << FormatSeconds(result.seconds_to_best) << " s to best, "
+              << FormatSeconds(result.seconds) << " s in all\n";
     std::cout << "stopped     " << result.message << "\n";
   }
   return valid ? 0 : 2;
@@ -259,7 +265,7 @@ int RunBench(const SolveFlags& flags) {
     if (!problem.ok()) {
       row.error = problem.status().message();
     } else {
-      const core::SolveResult result = core::SolveIflat(problem->model, MakeOptions(flags));
+      const core::SolveResult result = core::Solve(problem->model, MakeOptions(flags));
       if (result.found) {
         row.makespan = result.schedule.makespan;
         row.valid = core::ValidateSchedule(problem->model, result.schedule).valid;

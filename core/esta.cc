@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <set>
+#include <tuple>
 
 #include "core/check.h"
 
@@ -16,7 +17,7 @@ constexpr Time kForced = std::numeric_limits<Time>::min();
 struct ConflictSet {
   std::vector<Precedence> options;
   std::vector<int> begin{0};
-  std::vector<int> resource;  // index into the model's unary (>= 0) or cumulative (< 0: ~i)
+  std::vector<int> resource;  // ResourceIndex: unary, then cumulative, then reservoirs
 
   int size() const { return static_cast<int>(resource.size()); }
   void Close(int resource_index) {
@@ -38,6 +39,17 @@ struct Scratch {
   std::set<std::vector<int>> seen_mcs;
   std::vector<int> mcs;
 };
+
+// Resources are numbered in one space: unary ones, then cumulative ones, then reservoirs.
+int CumulativeIndex(const Model& model, size_t r) {
+  return static_cast<int>(model.unary_resources.size() + r);
+}
+int ReservoirIndex(const Model& model, size_t r) {
+  return static_cast<int>(model.unary_resources.size() + model.cumulative_resources.size() + r);
+}
+bool IsUnary(const Model& model, int resource) {
+  return static_cast<size_t>(resource) < model.unary_resources.size();
+}
 
 Time Setup(const UnaryResource& r, size_t i, size_t j) {
   if (!r.has_setups()) return 0;
@@ -153,6 +165,79 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
   }
 }
 
+// The first time the reservoir drops below its floor in the earliest-start schedule,
+// with the one precedence that lets it recharge in time. With a constant production
+// rate and saturation at the ceiling, the level after consumption k is
+//   min over j <= k of (B_j + rate * (t_k - t_j) - E[j..k]),
+// where j is the origin (B = initial) or a consumption just before which the
+// reservoir was full (B = ceiling), and E[j..k] the consumptions from j to k. Taking the
+// binding j (the last time it was full), the floor holds iff
+//   t_k - t_j >= ceil((E[j..k] - (B_j - floor)) / rate),
+// a simple temporal constraint: the producer/consumer reduction (Simonis &
+// Cornelissens 1995) made exact under saturation. It is sound for the order of
+// consumptions in the current schedule, which later steps may change, so each pass
+// re-simulates until no conflict is left.
+void CollectReservoir(const PartialOrderSchedule& pos, const Reservoir& r, int index,
+                      Scratch& scratch, ConflictSet& out) {
+  const Model& model = pos.model();
+  struct Event {
+    Time time;
+    int64_t amount;
+    PointId point;
+  };
+  std::vector<Event> events;
+  for (const ReservoirConsumption& c : r.consumptions) events.push_back({pos.lb(c.at), c.amount, c.at});
+  if (r.transition_resource >= 0) {
+    const UnaryResource& u = model.unary_resources[static_cast<size_t>(r.transition_resource)];
+    auto& seq = scratch.order;
+    seq.resize(u.activities.size());
+    for (size_t i = 0; i < seq.size(); ++i) seq[i] = static_cast<int>(i);
+    std::sort(seq.begin(), seq.end(), [&](int a, int b) {
+      const ActivityId x = u.activities[a], y = u.activities[b];
+      return std::make_tuple(pos.lb(StartOf(x)), pos.lb(EndOf(x)), x) <
+             std::make_tuple(pos.lb(StartOf(y)), pos.lb(EndOf(y)), y);
+    });
+    auto cls = [&](int i) { return static_cast<size_t>(u.setup_class[static_cast<size_t>(i)]); };
+    if (!seq.empty() && !r.initial_transition.empty()) {
+      events.push_back({0, r.initial_transition[cls(seq[0])], kOrigin});
+    }
+    for (size_t k = 0; k + 1 < seq.size(); ++k) {
+      const ActivityId x = u.activities[static_cast<size_t>(seq[k])];
+      events.push_back({pos.lb(EndOf(x)), r.transition_energy[cls(seq[k])][cls(seq[k + 1])], EndOf(x)});
+    }
+  }
+  std::stable_sort(events.begin(), events.end(),
+                   [](const Event& a, const Event& b) { return a.time < b.time; });
+  int64_t level = r.initial;
+  Time now = 0;
+  PointId base_point = kOrigin;
+  int64_t base_level = r.initial;
+  int64_t since_base = 0;
+  for (const Event& e : events) {
+    const Time dt = e.time - now;
+    if (r.production_per_unit > 0 && dt > 0 && level + r.production_per_unit * dt >= r.ceiling) {
+      level = r.ceiling;
+      base_point = e.point;
+      base_level = r.ceiling;
+      since_base = 0;
+    } else if (r.production_per_unit > 0 && dt > 0) {
+      level += r.production_per_unit * dt;
+    }
+    now = e.time;
+    since_base += e.amount;
+    level -= e.amount;
+    if (level >= r.floor) continue;
+    // No option when nothing can recharge it in time: the conflict is a dead end.
+    if (r.production_per_unit > 0 && e.point != base_point && e.point != kOrigin) {
+      const int64_t deficit = since_base - (base_level - r.floor);
+      const Time lag = (deficit + r.production_per_unit - 1) / r.production_per_unit;
+      out.options.push_back({base_point, e.point, lag});
+    }
+    out.Close(index);
+    return;
+  }
+}
+
 void CollectAll(const PartialOrderSchedule& pos, McsSampling sampling,
                 const std::vector<std::vector<Time>>& largest_setups, Scratch& scratch,
                 ConflictSet& out) {
@@ -162,9 +247,38 @@ void CollectAll(const PartialOrderSchedule& pos, McsSampling sampling,
     CollectUnary(pos, model.unary_resources[r], static_cast<int>(r), largest_setups[r], scratch, out);
   }
   for (size_t r = 0; r < model.cumulative_resources.size(); ++r) {
-    CollectCumulative(pos, model.cumulative_resources[r], ~static_cast<int>(r), sampling, scratch,
-                      out);
+    CollectCumulative(pos, model.cumulative_resources[r], CumulativeIndex(model, r), sampling,
+                      scratch, out);
   }
+  // Reservoirs last, on a schedule whose resource orderings are settled, so that the
+  // consumption order they simulate is the one that will be executed.
+  if (out.size() > 0) return;
+  for (size_t r = 0; r < model.reservoirs.size(); ++r) {
+    CollectReservoir(pos, model.reservoirs[r], ReservoirIndex(model, r), scratch, out);
+    if (out.size() > 0) return;
+  }
+}
+
+// Whether some Minimal Critical Set of a cumulative resource has no feasible ordering
+// left: posting an arm ordering that crosses two carried legs past the capacity walks
+// into such a dead end (the crossed-ordering check of the seed paper, Fig. 5).
+bool CumulativeDeadEnd(const PartialOrderSchedule& pos, McsSampling sampling, Scratch& scratch,
+                       ConflictSet& probe) {
+  const Model& model = pos.model();
+  probe.Clear();
+  for (size_t r = 0; r < model.cumulative_resources.size(); ++r) {
+    CollectCumulative(pos, model.cumulative_resources[r], CumulativeIndex(model, r), sampling,
+                      scratch, probe);
+  }
+  for (int c = 0; c < probe.size(); ++c) {
+    bool feasible = false;
+    for (int o = probe.begin[c]; o < probe.begin[c + 1] && !feasible; ++o) {
+      const Precedence& p = probe.options[o];
+      feasible = pos.ub(p.to) - pos.lb(p.from) - p.lag >= 0;
+    }
+    if (!feasible) return true;
+  }
+  return false;
 }
 
 std::vector<std::vector<Time>> CalcLargestSetups(const Model& model) {
@@ -183,8 +297,11 @@ std::vector<std::vector<Time>> CalcLargestSetups(const Model& model) {
 }
 
 const std::string& ResourceName(const Model& model, int resource) {
-  return resource >= 0 ? model.unary_resources[static_cast<size_t>(resource)].name
-                       : model.cumulative_resources[static_cast<size_t>(~resource)].name;
+  size_t r = static_cast<size_t>(resource);
+  if (r < model.unary_resources.size()) return model.unary_resources[r].name;
+  r -= model.unary_resources.size();
+  if (r < model.cumulative_resources.size()) return model.cumulative_resources[r].name;
+  return model.reservoirs[r - model.cumulative_resources.size()].name;
 }
 
 Time Slack(const PartialOrderSchedule& pos, const Precedence& p) {
@@ -209,10 +326,11 @@ std::vector<ResourceConflict> CalcResourceConflicts(const PartialOrderSchedule& 
 EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, Prng* prng) {
   ROVERLOOP_CHECK(options.randomization <= 0.0 || prng != nullptr);
   const Model& model = schedule.model();
-  ROVERLOOP_CHECK(model.reservoirs.empty());  // reservoirs are levelled by the robot planner
+  const bool lookahead = !model.cumulative_resources.empty() && !model.unary_resources.empty();
   const std::vector<std::vector<Time>> largest_setups = CalcLargestSetups(model);
   Scratch scratch;
   ConflictSet conflicts;
+  ConflictSet probe;
   std::vector<std::pair<Time, int>> ranked;  // (slack, option) of the chosen conflict
   EstaResult result;
   while (result.steps < options.max_steps) {
@@ -252,17 +370,24 @@ EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, P
     if (random_step && ranked.size() > 1) {
       std::swap(ranked[0], ranked[static_cast<size_t>(prng->UniformInt(0, static_cast<int64_t>(ranked.size()) - 1))]);
     }
+    // An ordering on a unary resource that leaves a capacity conflict without any
+    // feasible ordering is taken back, and the next one tried.
+    const bool check_capacity = lookahead && IsUnary(model, conflicts.resource[chosen]);
     bool posted = false;
     for (const auto& [negative_slack, o] : ranked) {
-      if (schedule.Post(conflicts.options[o])) {
-        posted = true;
-        break;
+      if (!schedule.Post(conflicts.options[o])) continue;
+      if (check_capacity && CumulativeDeadEnd(schedule, options.sampling, scratch, probe)) {
+        const int last = schedule.num_posted() - 1;
+        schedule.Retract(std::span<const int>(&last, 1));
+        continue;
       }
+      posted = true;
+      break;
     }
     if (!posted) {
-      result.dead_end = "every ordering of a conflict on '" +
+      result.dead_end = "every precedence that would resolve a conflict on '" +
                         ResourceName(model, conflicts.resource[chosen]) +
-                        "' makes the temporal network inconsistent";
+                        "' makes the temporal network inconsistent or the capacity infeasible";
       return result;
     }
     ++result.steps;

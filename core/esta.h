@@ -45,14 +45,16 @@ struct EstaResult {
 
 /// One resource conflict of the earliest-start schedule and the precedences, any one
 /// of which resolves it. For a unary resource the conflict is a pair of activities; for
-/// a cumulative one a Minimal Critical Set.
+/// a cumulative one a Minimal Critical Set; for a reservoir the first consumption that
+/// takes it below its floor.
 struct ResourceConflict {
   std::vector<Precedence> options;
   std::string resource;
 };
 
-/// The conflicts of the current earliest-start schedule on every resource.
-/// Reservoirs are not covered here.
+/// The conflicts of the current earliest-start schedule on every resource; reservoir
+/// conflicts (each with the one precedence that lets it recharge in time, or none when
+/// nothing can) only when no other resource is in conflict.
 std::vector<ResourceConflict> CalcResourceConflicts(const PartialOrderSchedule& schedule,
                                                     McsSampling sampling);
 

@@ -47,6 +47,9 @@ struct SolveResult {
   Time lower_bound = 0;
   int64_t iterations = 0;
   int64_t iteration_of_best = 0;
+  /// Moves of the local search that may follow IFLAT (Solve), and whether it improved.
+  int64_t local_search_iterations = 0;
+  bool improved_by_local_search = false;
   /// Wall seconds to the best schedule (reporting only).
   double seconds_to_best = 0.0;
   double seconds = 0.0;

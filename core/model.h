@@ -86,6 +86,13 @@ struct ReservoirConsumption {
 /// `production_per_unit` per time unit up to `ceiling` (what would exceed it is
 /// lost), and drops by each consumption at its time point. After every consumption
 /// the level must be at or above `floor`.
+///
+/// Besides the fixed `consumptions`, a reservoir may pay for the transitions of a
+/// unary resource (the robot's transports): with `transition_resource` = r (an index
+/// into Model::unary_resources, -1 for none), between consecutive activities x then y
+/// of r, `transition_energy[class(x)][class(y)]` is consumed at end(x) (departure as
+/// soon as x ends), and before r's first activity f, `initial_transition[class(f)]` is
+/// consumed at time 0. Classes are r's setup classes.
 struct Reservoir {
   std::string name;
   int64_t initial = 0;
@@ -93,6 +100,9 @@ struct Reservoir {
   int64_t ceiling = 0;
   int64_t production_per_unit = 0;
   std::vector<ReservoirConsumption> consumptions;
+  int transition_resource = -1;
+  std::vector<std::vector<int64_t>> transition_energy;  // [class][class]
+  std::vector<int64_t> initial_transition;              // [class]
 };
 
 /// A whole scheduling problem. Front ends (job shop, RCPSP/max, job shop with setup

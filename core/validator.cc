@@ -142,25 +142,21 @@ class ScheduleChecker {
         }
       }
       if (!ok) continue;
-      // Consumptions by time, ties in model order (the order stated in the header).
-      std::vector<size_t> order(r.consumptions.size());
-      std::iota(order.begin(), order.end(), size_t{0});
-      auto time_of = [&](size_t i) { return std::max<Time>(0, TimeOf(r.consumptions[i].at)); };
-      std::stable_sort(order.begin(), order.end(),
-                       [&](size_t a, size_t b) { return time_of(a) < time_of(b); });
-      int64_t level = r.initial;
-      Time now = 0;
-      for (size_t i : order) {
-        const ReservoirConsumption& c = r.consumptions[i];
-        const Time t = time_of(i);
-        level = Produce(r, level, t - now);
-        now = t;
-        level -= c.amount;
-        if (level < r.floor) {
-          const std::string name = c.name.empty() ? PointName(model_, c.at) : c.name;
-          Add(constraint, constraint + " at t=" + std::to_string(t) + " after '" + name +
-                              "': level " + std::to_string(level) + " < floor " +
-                              std::to_string(r.floor));
+      if (r.transition_resource >= 0) {
+        if (static_cast<size_t>(r.transition_resource) >= model_.unary_resources.size()) {
+          Add("model", "model: " + constraint + " pays the transitions of unary resource " +
+                           std::to_string(r.transition_resource) + ", which does not exist");
+          continue;
+        }
+        const UnaryResource& u = model_.unary_resources[static_cast<size_t>(r.transition_resource)];
+        if (!ActivitiesExist(constraint, u.activities)) continue;
+        if (!u.has_setups() || !SetupsWellFormed(constraint, u)) continue;
+      }
+      for (const ReservoirLevel& level : CalcReservoirLevels(model_, r, Schedule{start_, 0})) {
+        if (level.level < r.floor) {
+          Add(constraint, constraint + " at t=" + std::to_string(level.time) + " after '" +
+                              level.after + "': level " + std::to_string(level.level) +
+                              " < floor " + std::to_string(r.floor));
         }
       }
     }
@@ -219,12 +215,6 @@ class ScheduleChecker {
 
   // The level after `duration` time units of production from `level`, capped at the
   // ceiling; a level already above the ceiling stays (it is not drained).
-  static int64_t Produce(const Reservoir& r, int64_t level, Time duration) {
-    if (r.production_per_unit <= 0 || duration <= 0 || level >= r.ceiling) return level;
-    const int64_t room = r.ceiling - level;
-    if (duration >= (room + r.production_per_unit - 1) / r.production_per_unit) return r.ceiling;
-    return level + r.production_per_unit * duration;
-  }
 
   bool ActivitiesExist(const std::string& constraint, const std::vector<ActivityId>& ids) {
     for (ActivityId a : ids) {
@@ -315,6 +305,69 @@ std::string PointName(const Model& model, PointId p) {
   const ActivityId a = ActivityOf(p);
   const std::string& name = model.activities[static_cast<size_t>(a)].name;
   return (name.empty() ? "activity " + std::to_string(a) : name) + (IsStart(p) ? ".start" : ".end");
+}
+
+std::vector<ReservoirLevel> CalcReservoirLevels(const Model& model, const Reservoir& r,
+                                                const Schedule& schedule) {
+  auto time_of = [&](PointId p) -> Time {
+    if (p == kOrigin) return 0;
+    const Time start = schedule.start[static_cast<size_t>(ActivityOf(p))];
+    return std::max<Time>(0, IsStart(p) ? start : start + model.activities[static_cast<size_t>(ActivityOf(p))].duration);
+  };
+  auto name_of = [&](PointId p, const std::string& name) {
+    return name.empty() ? PointName(model, p) : name;
+  };
+  struct Event {
+    Time time;
+    int64_t amount;
+    std::string name;
+  };
+  std::vector<Event> events;
+  for (const ReservoirConsumption& c : r.consumptions) events.push_back({time_of(c.at), c.amount, name_of(c.at, c.name)});
+  // The transitions of the paying unary resource, in the order of its activities'
+  // starts (a transport leaves when its activity ends).
+  if (r.transition_resource >= 0) {
+    const UnaryResource& u = model.unary_resources[static_cast<size_t>(r.transition_resource)];
+    std::vector<size_t> seq(u.activities.size());
+    std::iota(seq.begin(), seq.end(), size_t{0});
+    auto start = [&](ActivityId a) { return schedule.start[static_cast<size_t>(a)]; };
+    auto end = [&](ActivityId a) { return start(a) + model.activities[static_cast<size_t>(a)].duration; };
+    std::sort(seq.begin(), seq.end(), [&](size_t i, size_t j) {
+      const ActivityId x = u.activities[i], y = u.activities[j];
+      return std::make_tuple(start(x), end(x), x) < std::make_tuple(start(y), end(y), y);
+    });
+    auto cls = [&](size_t i) { return static_cast<size_t>(u.setup_class[i]); };
+    auto activity_name = [&](size_t i) { return model.activities[static_cast<size_t>(u.activities[i])].name; };
+    if (!seq.empty() && cls(seq[0]) < r.initial_transition.size()) {
+      events.push_back({0, r.initial_transition[cls(seq[0])], "transport to " + activity_name(seq[0])});
+    }
+    for (size_t k = 0; k + 1 < seq.size(); ++k) {
+      const size_t ci = cls(seq[k]), cj = cls(seq[k + 1]);
+      const int64_t energy = ci < r.transition_energy.size() && cj < r.transition_energy[ci].size()
+                                 ? r.transition_energy[ci][cj]
+                                 : 0;
+      events.push_back({time_of(EndOf(u.activities[seq[k]])), energy,
+                        "transport " + activity_name(seq[k]) + " -> " + activity_name(seq[k + 1])});
+    }
+  }
+  // By time, ties in list order (the order stated in the header).
+  std::stable_sort(events.begin(), events.end(),
+                   [](const Event& a, const Event& b) { return a.time < b.time; });
+  std::vector<ReservoirLevel> levels;
+  int64_t level = r.initial;
+  Time now = 0;
+  for (const Event& e : events) {
+    if (r.production_per_unit > 0 && e.time > now && level < r.ceiling) {
+      const int64_t room = r.ceiling - level;
+      level = e.time - now >= (room + r.production_per_unit - 1) / r.production_per_unit
+                  ? r.ceiling
+                  : level + r.production_per_unit * (e.time - now);
+    }
+    now = e.time;
+    level -= e.amount;
+    levels.push_back({e.time, level, e.name});
+  }
+  return levels;
 }
 
 ValidationReport ValidateSchedule(const Model& model, const Schedule& schedule) {

@@ -60,6 +60,21 @@ struct ValidationReport {
 /// Never fails on bad input: everything wrong is a violation in the report.
 ValidationReport ValidateSchedule(const Model& model, const Schedule& schedule);
 
+/// The level of a reservoir just after one of its consumptions.
+struct ReservoirLevel {
+  Time time = 0;
+  int64_t level = 0;
+  /// The consumption: its name, or "transport <x> -> <y>" for a transition.
+  std::string after;
+};
+
+/// The level of reservoir `r` of `model` after each of its consumptions under
+/// `schedule` (fixed ones and the transitions of its paying unary resource, whose
+/// order is that of the starts), by time. Precondition: the model is well formed and
+/// the schedule has one start per activity (ValidateSchedule checks both).
+std::vector<ReservoirLevel> CalcReservoirLevels(const Model& model, const Reservoir& r,
+                                                const Schedule& schedule);
+
 /// A readable name of point `p`: "origin", "<activity>.start" or "<activity>.end"
 /// ("activity <id>" when the activity has no name), "point <p>" when it does not exist.
 std::string PointName(const Model& model, PointId p);

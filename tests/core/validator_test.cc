@@ -244,7 +244,7 @@ Model BatteryModel(int64_t ceiling, int64_t rate) {
   Model model;
   const ActivityId l1 = model.AddActivity("L1", 5);
   const ActivityId l2 = model.AddActivity("L2", 5);
-  model.reservoirs.push_back({"battery", 30, 20, ceiling, rate, {}});
+  model.reservoirs.push_back({"battery", 30, 20, ceiling, rate, {}, -1, {}, {}});
   model.reservoirs[0].consumptions = {{StartOf(l1), 5, "L1"}, {StartOf(l2), 13, "L2"}};
   return model;
 }

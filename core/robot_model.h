@@ -1,0 +1,61 @@
+#pragma once
+/// Compiles the robot problem (DESIGN.md, "The robot problem"; seed paper, sec. 2)
+/// into the core Model:
+///  - per job, L0 (load at the origin), then per operation i: U_i (unload at the
+///    facility), P_i (process, on the facility), L_i (load at the facility); last U_end
+///    (unload at the destination);
+///  - end(L_{i-1}) + travel(L_{i-1}, U_i) <= start(U_i), end(U_i) <= start(P_i),
+///    end(P_i) <= start(L_i);
+///  - each facility a unary resource over its P activities;
+///  - each rover's arm a unary resource over its L and U activities, with the travel
+///    time between their sites as setup, and from its depot as initial setup;
+///  - each leg start(L_{i-1}) .. end(U_i) holds one unit of the rover's carrying
+///    capacity (a cumulative resource of capacity C);
+///  - each rover's battery a reservoir: floor Bat_max * (1 - Bat_thres), ceiling
+///    Bat_max, charge rate sigma, loads and unloads consuming at their start, each
+///    transport consuming its energy at departure (a transition of the arm).
+
+#include <string>
+#include <vector>
+
+#include "core/model.h"
+#include "core/robot_problem.h"
+#include "core/status.h"
+
+namespace roverloop::core {
+
+enum class RobotActivityKind { kLoad, kUnload, kProcess };
+/// "load", "unload", "process".
+const char* RobotActivityKindName(RobotActivityKind kind);
+
+/// What a model activity means in the robot problem.
+struct RobotActivity {
+  RobotActivityKind kind = RobotActivityKind::kLoad;
+  int job = 0;
+  /// The operation it serves: for L_i, U_i and P_i the operation i (0-based); L0 has -1
+  /// and U_end has the number of operations.
+  int operation = 0;
+  int site = 0;
+  int facility = -1;  // for U, P and L at a facility
+  int rover = -1;     // for loads and unloads
+};
+
+/// The compiled model and what its parts mean. Activity ids index `activities`.
+struct RobotModel {
+  Model model;
+  std::vector<RobotActivity> activities;
+  /// Per job, its activities in chain order: L0, U_1, P_1, L_1, ..., U_end.
+  std::vector<std::vector<ActivityId>> job_activities;
+  /// Per rover: index of its arm in model.unary_resources, of its capacity in
+  /// model.cumulative_resources, of its battery in model.reservoirs.
+  std::vector<int> arm;
+  std::vector<int> capacity;
+  std::vector<int> battery;
+};
+
+/// Compiles `problem`; job j is served by rover `job_rover[j]` (empty: all by rover 0).
+/// Errors: no rover, a job assigned to a rover that does not exist.
+StatusOr<RobotModel> CompileRobotProblem(const RobotProblem& problem,
+                                         const std::vector<int>& job_rover = {});
+
+}  // namespace roverloop::core

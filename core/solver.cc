@@ -1,0 +1,47 @@
+#include "core/solver.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "core/tabu_search.h"
+
+namespace roverloop::core {
+
+SolveResult Solve(const Model& model, const SolverOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const bool local_search = options.local_search && IsSequencingModel(model);
+  IflatOptions iflat = options.iflat;
+  iflat.seed = options.seed;
+  iflat.time_limit_s = options.time_limit_s * (local_search ? options.iflat_share : 1.0);
+  SolveResult result = SolveIflat(model, iflat);
+  if (!local_search || !result.found || result.schedule.makespan <= result.lower_bound) {
+    return result;
+  }
+  TabuSearchOptions tabu;
+  tabu.seed = options.seed;
+  tabu.max_iterations = options.local_search_max_iterations;
+  tabu.max_stall = options.local_search_max_stall;
+  tabu.target_makespan = result.lower_bound;
+  if (options.time_limit_s > 0.0) {
+    tabu.time_limit_s = std::max(0.0, options.time_limit_s - result.seconds);
+    if (tabu.time_limit_s <= 0.0) return result;
+  }
+  const TabuSearchResult improved = RunTabuSearch(model, result.schedule, tabu);
+  result.local_search_iterations = improved.iterations;
+  if (improved.schedule.makespan < result.schedule.makespan) {
+    result.schedule = improved.schedule;
+    result.seconds_to_best = result.seconds + improved.seconds_to_best;
+    result.improved_by_local_search = true;
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const bool at_bound = result.schedule.makespan <= result.lower_bound;
+  result.hit_time_limit = !at_bound && options.time_limit_s > 0.0 &&
+                          improved.iterations < tabu.max_iterations &&
+                          improved.iterations - improved.iteration_of_best < tabu.max_stall;
+  result.message = at_bound ? "optimal: the makespan meets the lower bound"
+                   : result.hit_time_limit ? "stopped at the time limit"
+                                           : "stopped at the local search's work limit";
+  return result;
+}
+
+}  // namespace roverloop::core

@@ -1,0 +1,34 @@
+#pragma once
+/// The scheduler as one call: ESTA for a first schedule, IFLAT to improve it, and on
+/// sequencing models (job shops, with or without setup times) a tabu search over the
+/// machine sequences from the IFLAT schedule. Every phase keeps the model's exact
+/// semantics; the result is the best schedule found.
+
+#include <cstdint>
+
+#include "core/iflat.h"
+#include "core/model.h"
+
+namespace roverloop::core {
+
+struct SolverOptions {
+  /// Seed of the whole run; each phase derives its own stream from it.
+  uint64_t seed = 1;
+  /// Wall-clock safety cap for the whole solve, seconds (0: none). IFLAT gets
+  /// `iflat_share` of it when a local search follows.
+  double time_limit_s = 0.0;
+  double iflat_share = 0.1;
+  /// IFLAT's options (its seed and time limit are set from the above).
+  IflatOptions iflat;
+  /// Run the tabu search after IFLAT on sequencing models.
+  bool local_search = true;
+  /// The tabu search's deterministic limits.
+  int64_t local_search_max_iterations = int64_t{1} << 40;
+  int64_t local_search_max_stall = 200000;
+};
+
+/// Solves `model` for minimum makespan. SolveResult::iterations counts IFLAT
+/// iterations; `local_search_iterations` the tabu search's moves.
+SolveResult Solve(const Model& model, const SolverOptions& options);
+
+}  // namespace roverloop::core
