@@ -1,0 +1,146 @@
+#include "cli/plan_command.h"
+
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "cli/robot_report.h"
+#include "core/robot_model.h"
+#include "core/solver.h"
+#include "core/validator.h"
+#include "proto/scenario_generator.h"
+#include "proto/scenario_loader.h"
+
+namespace roverloop::cli {
+namespace {
+
+struct PlanFlags {
+  std::string path;
+  std::optional<uint64_t> seed;
+  double time_limit_s = 10.0;
+  int64_t max_fail = 5000;
+  bool json = false;
+  std::string gantt;
+};
+
+int RunPlan(const PlanFlags& flags) {
+  core::StatusOr<proto::Scenario> scenario = proto::LoadScenarioFile(flags.path);
+  if (!scenario.ok()) {
+    std::cerr << "roverloop plan: " << scenario.status().message() << "\n";
+    return 1;
+  }
+  core::StatusOr<core::RobotProblem> problem = proto::MakeRobotProblem(*scenario);
+  if (!problem.ok()) {
+    std::cerr << "roverloop plan: " << flags.path << ": " << problem.status().message() << "\n";
+    return 1;
+  }
+  core::StatusOr<core::RobotModel> robot = core::CompileRobotProblem(*problem);
+  if (!robot.ok()) {
+    std::cerr << "roverloop plan: " << flags.path << ": " << robot.status().message() << "\n";
+    return 1;
+  }
+  core::SolverOptions options;
+  options.seed = flags.seed.value_or(scenario->seed());
+  options.time_limit_s = flags.time_limit_s;
+  options.iflat.max_fail = flags.max_fail;
+  const core::SolveResult result = core::Solve(robot->model, options);
+  std::optional<core::ValidationReport> report;
+  if (result.found) report = core::ValidateSchedule(robot->model, result.schedule);
+  const bool valid = report && report->valid;
+
+  if (flags.json) {
+    nlohmann::ordered_json out;
+    out["scenario"] = scenario->name();
+    out["seed"] = options.seed;
+    out["makespan"] = result.found ? nlohmann::ordered_json(result.schedule.makespan) : nlohmann::ordered_json();
+    out["valid"] = valid;
+    out["violations"] = nlohmann::ordered_json::array();
+    if (report) {
+      for (const core::Violation& v : report->violations) out["violations"].push_back(v.message);
+    }
+    out["first_makespan"] = result.found ? nlohmann::ordered_json(result.first_makespan) : nlohmann::ordered_json();
+    out["lower_bound"] = result.lower_bound;
+    out["iterations"] = result.iterations;
+    out["stopped"] = result.message;
+    out["activities"] = result.found ? ActivitiesJson(*problem, *robot, result.schedule) : nlohmann::ordered_json::array();
+    out["battery"] = result.found ? BatteryJson(*problem, *robot, result.schedule) : nlohmann::ordered_json::array();
+    out["problem"] = ProblemJson(*problem, proto::TimeUnitOf(*scenario));
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::cout << scenario->name() << ": " << problem->jobs.size() << " jobs, "
+              << problem->facilities.size() << " facilities, " << problem->rovers.size()
+              << " rover(s); time unit " << proto::TimeUnitOf(*scenario) << "\n";
+    if (!result.found) {
+      std::cout << "no schedule: " << result.message << "\n";
+      return 2;
+    }
+    std::cout << FormatRobotSchedule(*problem, *robot, result.schedule);
+    std::cout << "makespan " << result.schedule.makespan << " (first ESTA pass "
+              << result.first_makespan << ", lower bound " << result.lower_bound << "), "
+              << result.iterations << " IFLAT iterations\n";
+    std::cout << "valid    " << (valid ? "yes" : "NO") << "\n";
+    if (report) {
+      for (const core::Violation& v : report->violations) std::cout << "  " << v.message << "\n";
+    }
+  }
+  return valid ? 0 : 2;
+}
+
+struct GenerateFlags {
+  proto::GeneratorOptions options;
+  std::string battery = "tight";
+  std::string out;
+};
+
+int RunGenerate(GenerateFlags flags) {
+  flags.options.battery = flags.battery == "loose" ? proto::BatteryRegime::kLoose : proto::BatteryRegime::kTight;
+  if (core::Status status = proto::ValidateGeneratorOptions(flags.options); !status.ok()) {
+    std::cerr << "roverloop generate: " << status.message() << "\n";
+    return 1;
+  }
+  const std::string text = proto::ScenarioToText(proto::MakeGeneratedScenario(flags.options));
+  if (flags.out.empty()) {
+    std::cout << text;
+    return 0;
+  }
+  std::ofstream file(flags.out);
+  file << text;
+  if (!file) {
+    std::cerr << "roverloop generate: cannot write '" << flags.out << "'\n";
+    return 1;
+  }
+  std::cerr << "wrote " << flags.out << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void AddPlanCommands(CLI::App& app) {
+  auto flags = std::make_shared<PlanFlags>();
+  CLI::App* plan = app.add_subcommand("plan", "Schedule a scenario's jobs for its rover(s)");
+  plan->add_option("SCENARIO", flags->path, "Scenario file (protobuf text format)")->required();
+  plan->add_option("--seed", flags->seed, "Seed of the search (default: the scenario's seed)");
+  plan->add_option("--time-limit", flags->time_limit_s, "Wall-clock safety cap, seconds (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  plan->add_option("--max-fail", flags->max_fail, "Stop after this many IFLAT iterations without improvement")
+      ->check(CLI::PositiveNumber);
+  plan->add_flag("--json", flags->json, "Print one JSON object: schedule, battery and the problem");
+  plan->callback([flags] { throw CLI::RuntimeError(RunPlan(*flags)); });
+
+  auto gen = std::make_shared<GenerateFlags>();
+  CLI::App* generate = app.add_subcommand("generate", "Write a scenario of a generated family");
+  generate->add_option("--jobs", gen->options.jobs, "Number of jobs");
+  generate->add_option("--facilities", gen->options.facilities, "Number of laboratories");
+  generate->add_option("--capacity", gen->options.capacity, "Items a rover carries at once");
+  generate->add_option("--battery", gen->battery, "tight (the rover must wait to recharge) or loose")
+      ->check(CLI::IsMember({"tight", "loose"}));
+  generate->add_option("--rovers", gen->options.rovers, "Number of rovers");
+  generate->add_option("--min-operations", gen->options.min_operations, "Fewest operations per job");
+  generate->add_option("--max-operations", gen->options.max_operations, "Most operations per job");
+  generate->add_option("--seed", gen->options.seed, "Seed of the instance");
+  generate->add_option("--out", gen->out, "Write to this file instead of standard output");
+  generate->callback([gen] { throw CLI::RuntimeError(RunGenerate(*gen)); });
+}
+
+}  // namespace roverloop::cli
