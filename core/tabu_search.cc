@@ -42,6 +42,7 @@ struct Evaluation {
   std::vector<Time> head;
   std::vector<Time> tail;
   std::vector<ActivityId> order;
+  std::vector<int> rank;  // rank[a]: the position of a in `order`
   Time makespan = 0;
 };
 
@@ -92,6 +93,12 @@ class SequenceTabuSearch {
   }
   // Longest paths of the current sequences into `out`; false on a cycle.
   bool Evaluate(Evaluation* out);
+  // As Evaluate into trial_, after `move` was applied to the sequences whose
+  // evaluation is current_, recomputing only what the move can change.
+  bool EvaluateMove(const Move& move);
+  // Restores a topological order after adding the arc from -> to (Pearce & Kelly
+  // 2006); false when the arc closes a cycle.
+  bool ReorderForArc(ActivityId from, ActivityId to, Evaluation* eval);
   // The earliest start of `a` from its lags alone, under the current heads.
   Time FixedHead(ActivityId a) const;
   // The tail of `a` from its lags alone, under the current tails.
@@ -172,6 +179,12 @@ class SequenceTabuSearch {
   std::vector<Move> moves_;
   std::vector<ActivityId> segment_;
   std::vector<Time> segment_head_;
+  std::vector<char> dirty_;
+  std::vector<int64_t> mark_;
+  int64_t epoch_ = 0;
+  std::vector<ActivityId> forward_;
+  std::vector<ActivityId> backward_;
+  std::vector<int> ranks_;
 };
 
 void SequenceTabuSearch::BuildGraph() {
@@ -248,6 +261,8 @@ void SequenceTabuSearch::BuildGraph() {
     tenure_max_ = tenure_min_ + (4 * tenure_min_) / 10;
   }
   indegree_.resize(static_cast<size_t>(n_));
+  dirty_.assign(static_cast<size_t>(n_), 0);
+  mark_.assign(static_cast<size_t>(n_), 0);
   pos_.assign(static_cast<size_t>(n_), 0);
 }
 
@@ -302,6 +317,8 @@ bool SequenceTabuSearch::Evaluate(Evaluation* out) {
     }
   }
   if (static_cast<int>(order.size()) != n_) return false;
+  out->rank.resize(static_cast<size_t>(n_));
+  for (int i = 0; i < n_; ++i) out->rank[order[i]] = i;
   Time makespan = 0;
   for (auto it = order.rbegin(); it != order.rend(); ++it) {
     const ActivityId a = *it;
@@ -316,6 +333,158 @@ bool SequenceTabuSearch::Evaluate(Evaluation* out) {
     makespan = std::max(makespan, head[a] + t);
   }
   out->makespan = makespan;
+  return true;
+}
+
+bool SequenceTabuSearch::ReorderForArc(ActivityId from, ActivityId to, Evaluation* eval) {
+  std::vector<int>& rank = eval->rank;
+  const int lower = rank[to];
+  const int upper = rank[from];
+  if (lower > upper) return true;  // the order already agrees
+  // Forward from `to` through what ranks at most `upper`; reaching `from` is a cycle.
+  ++epoch_;
+  forward_.clear();
+  forward_.push_back(to);
+  mark_[to] = epoch_;
+  for (size_t i = 0; i < forward_.size(); ++i) {
+    const ActivityId x = forward_[i];
+    auto visit = [&](ActivityId y) {
+      if (rank[y] > upper || mark_[y] == epoch_) return true;
+      if (y == from) return false;
+      mark_[y] = epoch_;
+      forward_.push_back(y);
+      return true;
+    };
+    for (int k = out_begin_[x]; k < out_begin_[x + 1]; ++k) {
+      if (!visit(out_arcs_[static_cast<size_t>(k)].other)) return false;
+    }
+    const ActivityId next = MachineNext(x);
+    if (next >= 0 && !visit(next)) return false;
+  }
+  // Backward from `from` through what ranks at least `lower`.
+  backward_.clear();
+  backward_.push_back(from);
+  mark_[from] = epoch_;
+  for (size_t i = 0; i < backward_.size(); ++i) {
+    const ActivityId x = backward_[i];
+    auto visit = [&](ActivityId y) {
+      if (rank[y] < lower || mark_[y] == epoch_) return;
+      mark_[y] = epoch_;
+      backward_.push_back(y);
+    };
+    for (int k = in_begin_[x]; k < in_begin_[x + 1]; ++k) {
+      visit(in_arcs_[static_cast<size_t>(k)].other);
+    }
+    const ActivityId prev = MachinePrev(x);
+    if (prev >= 0) visit(prev);
+  }
+  // The ancestors of `from` take the first of the freed ranks, then the descendants
+  // of `to`, each group in its old order.
+  auto by_rank = [&](ActivityId x, ActivityId y) { return rank[x] < rank[y]; };
+  std::sort(forward_.begin(), forward_.end(), by_rank);
+  std::sort(backward_.begin(), backward_.end(), by_rank);
+  ranks_.clear();
+  for (ActivityId x : backward_) ranks_.push_back(rank[x]);
+  for (ActivityId x : forward_) ranks_.push_back(rank[x]);
+  std::sort(ranks_.begin(), ranks_.end());
+  size_t next_rank = 0;
+  for (ActivityId x : backward_) {
+    rank[x] = ranks_[next_rank++];
+    eval->order[static_cast<size_t>(rank[x])] = x;
+  }
+  for (ActivityId x : forward_) {
+    rank[x] = ranks_[next_rank++];
+    eval->order[static_cast<size_t>(rank[x])] = x;
+  }
+  return true;
+}
+
+bool SequenceTabuSearch::EvaluateMove(const Move& move) {
+  trial_.head = current_.head;
+  trial_.tail = current_.tail;
+  trial_.order = current_.order;
+  trial_.rank = current_.rank;
+  const std::vector<ActivityId>& seq = seq_[move.resource];
+  const int lo = std::min(move.from, move.to);
+  const int hi = std::max(move.from, move.to);
+  // The one new sequence arc against the old order: behind the activities it passed
+  // (forward) or in front of them (backward), the moved activity is out of order.
+  const bool ok = move.from < move.to ? ReorderForArc(seq[hi - 1], seq[hi], &trial_)
+                                      : ReorderForArc(seq[lo], seq[lo + 1], &trial_);
+  if (!ok) return false;
+  std::vector<Time>& head = trial_.head;
+  std::vector<Time>& tail = trial_.tail;
+  const std::vector<ActivityId>& order = trial_.order;
+  const std::vector<int>& rank = trial_.rank;
+
+  // Heads: what lost or gained a predecessor, then whatever a changed head reaches,
+  // in topological order. (A scan of the ranks is cheaper than a heap here: a move
+  // usually changes the heads of a good part of the schedule.)
+  int first = n_;
+  auto mark = [&](ActivityId x) {
+    dirty_[x] = 1;
+    return rank[x];
+  };
+  for (int p = lo; p <= hi; ++p) first = std::min(first, mark(seq[p]));
+  if (static_cast<size_t>(hi + 1) < seq.size()) first = std::min(first, mark(seq[hi + 1]));
+  for (int i = first; i < n_; ++i) {
+    const ActivityId x = order[static_cast<size_t>(i)];
+    if (!dirty_[x]) continue;
+    dirty_[x] = 0;
+    Time h = release_[x];
+    for (int k = in_begin_[x]; k < in_begin_[x + 1]; ++k) {
+      const Arc& arc = in_arcs_[static_cast<size_t>(k)];
+      h = std::max(h, head[arc.other] + arc.length);
+    }
+    const ActivityId prev = MachinePrev(x);
+    if (prev >= 0) h = std::max(h, head[prev] + duration_[prev] + Setup(prev, x));
+    if (h == head[x]) continue;
+    head[x] = h;
+    for (int k = out_begin_[x]; k < out_begin_[x + 1]; ++k) {
+      dirty_[out_arcs_[static_cast<size_t>(k)].other] = 1;
+    }
+    const ActivityId next = MachineNext(x);
+    if (next >= 0) dirty_[next] = 1;
+  }
+
+  // Tails: the same backwards, from what lost or gained a successor.
+  int last = -1;
+  for (int p = lo; p <= hi; ++p) last = std::max(last, mark(seq[p]));
+  if (lo > 0) last = std::max(last, mark(seq[lo - 1]));
+  for (int i = last; i >= 0; --i) {
+    const ActivityId x = order[static_cast<size_t>(i)];
+    if (!dirty_[x]) continue;
+    dirty_[x] = 0;
+    Time t = duration_[x];
+    for (int k = out_begin_[x]; k < out_begin_[x + 1]; ++k) {
+      const Arc& arc = out_arcs_[static_cast<size_t>(k)];
+      t = std::max(t, arc.length + tail[arc.other]);
+    }
+    const ActivityId next = MachineNext(x);
+    if (next >= 0) t = std::max(t, duration_[x] + Setup(x, next) + tail[next]);
+    if (t == tail[x]) continue;
+    tail[x] = t;
+    for (int k = in_begin_[x]; k < in_begin_[x + 1]; ++k) {
+      dirty_[in_arcs_[static_cast<size_t>(k)].other] = 1;
+    }
+    const ActivityId prev = MachinePrev(x);
+    if (prev >= 0) dirty_[prev] = 1;
+  }
+  Time makespan = 0;
+  for (int a = 0; a < n_; ++a) makespan = std::max(makespan, head[a] + duration_[a]);
+  trial_.makespan = makespan;
+#ifdef ROVERLOOP_TABU_CHECK_INCREMENTAL
+  // A debugging aid: compare with the full recomputation and check the order.
+  Evaluation full;
+  ROVERLOOP_CHECK(Evaluate(&full));
+  ROVERLOOP_CHECK(full.head == head && full.tail == tail && full.makespan == makespan);
+  for (int a = 0; a < n_; ++a) {
+    for (int k = out_begin_[a]; k < out_begin_[a + 1]; ++k) {
+      ROVERLOOP_CHECK(rank[a] < rank[out_arcs_[static_cast<size_t>(k)].other]);
+    }
+    if (MachineNext(a) >= 0) ROVERLOOP_CHECK(rank[a] < rank[MachineNext(a)]);
+  }
+#endif
   return true;
 }
 
@@ -509,7 +678,7 @@ bool SequenceTabuSearch::Step(Time best_makespan) {
     const bool tabu = IsTabu(move);
     if (tabu && move.estimate >= best_makespan) continue;
     Apply(move.resource, move.from, move.to);
-    if (Evaluate(&trial_) && (!tabu || trial_.makespan < best_makespan)) {
+    if (EvaluateMove(move) && (!tabu || trial_.makespan < best_makespan)) {
       accept(move);
       return true;
     }
@@ -522,7 +691,7 @@ bool SequenceTabuSearch::Step(Time best_makespan) {
   for (size_t i = 0; i < moves_.size(); ++i) {
     const Move& move = moves_[(first + i) % moves_.size()];
     Apply(move.resource, move.from, move.to);
-    if (Evaluate(&trial_)) {
+    if (EvaluateMove(move)) {
       accept(move);
       return true;
     }
@@ -538,7 +707,7 @@ void SequenceTabuSearch::Perturb(int count) {
     const Move& move = moves_[static_cast<size_t>(
         prng_.UniformInt(0, static_cast<int64_t>(moves_.size()) - 1))];
     Apply(move.resource, move.from, move.to);
-    if (Evaluate(&trial_)) {
+    if (EvaluateMove(move)) {
       std::swap(current_, trial_);
     } else {
       Apply(move.resource, move.to, move.from);

@@ -11,7 +11,9 @@
 /// move an operation inside a block to the front or the back of the block, or move the
 /// first or last operation of a block into its interior. Moves are ranked by the
 /// head/tail estimate of Balas & Vazacopoulos (1998) (Taillard 1994 for swaps), which
-/// takes setup times into account, and the chosen move is then evaluated exactly. A
+/// takes setup times into account, and the chosen move is then evaluated exactly,
+/// incrementally: the topological order is repaired around the one reversed arc
+/// (Pearce & Kelly 2006) and only heads and tails that can change are recomputed. A
 /// tabu list forbids re-creating recently reversed arcs for a tenure drawn at random;
 /// a tabu move is allowed when it gives a makespan below the best (aspiration). After a
 /// stall the search restarts from an elite solution with a small random perturbation,
