@@ -1,0 +1,60 @@
+#pragma once
+/// Generated scenario families: reproducible random instances of the robot problem in
+/// the shape of the paper's laboratory scenario (a depot, an initial and a final
+/// storage, laboratories; jobs carried from the first storage through a few
+/// laboratories to the second), with a battery that is either tight or loose.
+
+#include <cstdint>
+
+#include "core/status.h"
+#include "proto/scenario.pb.h"
+
+namespace roverloop::proto {
+
+/// How the battery compares with what the mission needs (see MissionEnergyBounds).
+enum class BatteryRegime {
+  /// Some rover must wait to recharge during the mission: no schedule reaches the
+  /// battery-free serial makespan (MissionEnergyBounds::must_wait_to_recharge), yet
+  /// every single load, unload and trip fits in the usable battery, so the mission is
+  /// feasible by waiting.
+  kTight,
+  /// No rover ever has to wait: each starts with more usable energy than it could spend
+  /// in any schedule (MissionEnergyBounds::never_waits_to_recharge).
+  kLoose,
+};
+
+/// The parameters of a family; one seed is one instance.
+struct GeneratorOptions {
+  /// Number of jobs, in [1, 10000].
+  int jobs = 6;
+  /// Number of laboratories (facilities, each on its own site), in [1, 1000].
+  int facilities = 4;
+  /// Items each rover carries at once, in [1, 1000].
+  int capacity = 2;
+  BatteryRegime battery = BatteryRegime::kTight;
+  /// Seeds the instance (and becomes Scenario.seed).
+  uint64_t seed = 1;
+  /// Operations per job, drawn uniformly in [min_operations, max_operations];
+  /// 0 <= min_operations <= max_operations <= facilities.
+  int min_operations = 3;
+  int max_operations = 4;
+  /// Number of identical rovers, in [1, 100]; a tight battery needs jobs >= rovers.
+  int rovers = 1;
+};
+
+/// Returns ok, or an error naming each option that is out of range and why.
+core::Status ValidateGeneratorOptions(const GeneratorOptions& options);
+
+/// A scenario of the family `options` describes; the same options give the same
+/// scenario (and the same ScenarioToText) on every platform: integers are drawn from
+/// std::mt19937_64 through our own helper, never through std:: distributions.
+/// Layout: sites `depot`, `store_in`, `store_out` and `bay1..bayF` at integer
+/// positions in a 200 m square, facility `labK` at `bayK`; job `jN` goes from
+/// `store_in` through distinct laboratories (20..120 s each) to `store_out`; rovers
+/// `r1..rR` start at `depot`, drive 1 m/s, take 10 s per load and unload, and charge 1
+/// energy unit per second. Energies and the battery are sized for the regime.
+/// The result passes ValidateScenario. Precondition: ValidateGeneratorOptions(options)
+/// is ok (checked; callers validate user input first).
+Scenario MakeGeneratedScenario(const GeneratorOptions& options);
+
+}  // namespace roverloop::proto

@@ -1,0 +1,60 @@
+#pragma once
+/// Reading and writing scenario files (protobuf text format, proto/scenario.proto) and
+/// turning a Scenario into the core robot problem.
+///
+/// Parsing reports syntax errors and unknown fields as `file:line:column: message`
+/// (1-based), e.g.
+///   lab.textproto:12:5: Message type "roverloop.proto.Rover" has no field named "sped".
+/// Nothing is printed; bad input never crashes. Parsing checks only the syntax: call
+/// ValidateScenario (proto/scenario_validator.h, included here) for the semantic rules;
+/// MakeRobotProblem does so itself.
+
+#include <string>
+
+#include "core/robot_problem.h"
+#include "core/status.h"
+#include "proto/scenario.pb.h"
+#include "proto/scenario_validator.h"
+
+namespace roverloop::proto {
+
+/// Parses `text` as a Scenario in text format. `source_name` (e.g. the file name) starts
+/// every error message. Errors: the parser's first syntax error or unknown field, with
+/// its 1-based line and column.
+core::StatusOr<Scenario> ParseScenarioText(const std::string& text, const std::string& source_name);
+
+/// Reads the file at `path` and parses it as ParseScenarioText does, naming errors
+/// after `path`. Errors: an unreadable file, or a parse error.
+core::StatusOr<Scenario> LoadScenarioFile(const std::string& path);
+
+/// Parses `text` as an EventScript (a list of events given apart from the scenario,
+/// e.g. with `--events`). Errors as ParseScenarioText; check the result with
+/// ValidateEventScript.
+core::StatusOr<EventScript> ParseEventScriptText(const std::string& text,
+                                                 const std::string& source_name);
+
+/// Reads and parses an EventScript file. Errors as LoadScenarioFile.
+core::StatusOr<EventScript> LoadEventScriptFile(const std::string& path);
+
+/// `scenario` in protobuf text format, fields in schema order (deterministic; parses
+/// back to an equal Scenario).
+std::string ScenarioToText(const Scenario& scenario);
+
+/// The scenario's time unit: `time_unit`, or "s" when it is empty.
+std::string TimeUnitOf(const Scenario& scenario);
+
+/// Validates `scenario` (ValidateScenario) and builds the robot problem: sites,
+/// facilities, jobs and rovers in file order become indices 0, 1, ...; references by
+/// name become those indices. For each rover r and sites i, j:
+/// - travel[r][i][j] is the explicit matrix's time when the scenario has one; otherwise
+///   ceil(distance(i, j) / speed) whole time units, closed under shortest paths (a
+///   trip via a third site is never faster than the direct one), so the triangle
+///   inequality holds exactly despite floating-point rounding;
+/// - transport_energy[r][i][j] = ceil(distance(i, j) * energy_per_metre), with the
+///   straight-line distance even when the travel matrix is explicit.
+/// Rounding tolerates a relative 1e-9 (so 5.0000000001 rounds to 5). Unset
+/// usage_threshold is 1; unset initial_level is battery_capacity. Errors: the
+/// validation errors.
+core::StatusOr<core::RobotProblem> MakeRobotProblem(const Scenario& scenario);
+
+}  // namespace roverloop::proto

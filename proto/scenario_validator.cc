@@ -1,0 +1,761 @@
+#include "proto/scenario_validator.h"
+
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <vector>
+
+#include "core/robot_problem.h"
+
+namespace roverloop::proto {
+namespace {
+
+// Enough to see what is wrong without drowning it.
+constexpr size_t kMaxMessages = 50;
+constexpr int kMaxTriangleMessages = 5;
+constexpr size_t kMaxListedNames = 20;
+
+template <typename T>
+std::string Num(T value) {
+  if constexpr (std::is_floating_point_v<T>) {
+    char buffer[64];
+    const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+    return std::string(buffer, result.ptr);
+  } else {
+    return std::to_string(value);
+  }
+}
+
+std::string Quote(std::string_view text) { return "'" + std::string(text) + "'"; }
+
+// Collects messages in the order the rules are checked.
+class ErrorList {
+ public:
+  void Add(std::string message) {
+    if (messages_.size() < kMaxMessages) {
+      messages_.push_back(std::move(message));
+    } else {
+      ++dropped_;
+    }
+  }
+  core::Status ToStatus() const {
+    if (messages_.empty()) return core::Status();
+    std::string text;
+    for (const std::string& message : messages_) {
+      if (!text.empty()) text += '\n';
+      text += message;
+    }
+    if (dropped_ > 0) text += "\n... and " + Num(dropped_) + " more errors";
+    return core::Status::Error(std::move(text));
+  }
+
+ private:
+  std::vector<std::string> messages_;
+  size_t dropped_ = 0;
+};
+
+// One element of a repeated field, for messages: "rovers[0] 'r1'" once it has a name,
+// "rovers[0]" before.
+struct Where {
+  std::string_view list;
+  int index = 0;
+  std::string_view name;
+
+  std::string Self() const {
+    std::string text = std::string(list) + "[" + Num(index) + "]";
+    if (!name.empty()) text += " " + Quote(name);
+    return text;
+  }
+  // The path of one of its fields: "rovers[0] 'r1': speed" or "rovers[0].speed".
+  std::string Field(std::string_view field) const {
+    if (name.empty()) return std::string(list) + "[" + Num(index) + "]." + std::string(field);
+    return Self() + ": " + std::string(field);
+  }
+};
+
+// The names of one kind of entity, their first index, and how to list them.
+class NameTable {
+ public:
+  NameTable(std::string_view singular, std::string_view plural)
+      : singular_(singular), plural_(plural) {}
+
+  // Checks that `name` (at `index` of `list`) is non-empty and new, and records it.
+  void Add(std::string_view list, int index, const std::string& name, ErrorList& errors) {
+    const std::string path = std::string(list) + "[" + Num(index) + "].name";
+    if (name.empty()) {
+      errors.Add(path + " is empty: every " + singular_ + " needs a unique name");
+      return;
+    }
+    const auto [it, inserted] = index_.emplace(name, index);
+    if (!inserted) {
+      errors.Add(path + " = " + Quote(name) + ": already the name of " + std::string(list) + "[" +
+                 Num(it->second) + "]: names must be unique among " + plural_);
+      return;
+    }
+    ordered_.push_back(name);
+  }
+
+  // The index of `name`, or -1.
+  int Find(const std::string& name) const {
+    const auto it = index_.find(name);
+    return it == index_.end() ? -1 : it->second;
+  }
+
+  // Checks a reference: `path` names the referring field, `value` the name it holds.
+  // Returns the index, or -1 after adding an error.
+  int Resolve(const std::string& path, const std::string& value, ErrorList& errors) const {
+    if (value.empty()) {
+      errors.Add(path + " is empty: name a " + singular_ + " " + Listing());
+      return -1;
+    }
+    const int found = Find(value);
+    if (found < 0)
+      errors.Add(path + " = " + Quote(value) + ": no such " + singular_ + " " + Listing());
+    return found;
+  }
+
+  // "(sites are: a, b, c)".
+  std::string Listing() const {
+    if (ordered_.empty()) return "(there are no " + plural_ + ")";
+    std::string text = "(" + plural_ + " are: ";
+    for (size_t i = 0; i < ordered_.size() && i < kMaxListedNames; ++i) {
+      if (i > 0) text += ", ";
+      text += ordered_[i];
+    }
+    if (ordered_.size() > kMaxListedNames) text += ", ... " + Num(ordered_.size()) + " in all";
+    return text + ")";
+  }
+
+ private:
+  std::string singular_;
+  std::string plural_;
+  std::map<std::string, int> index_;
+  std::vector<std::string> ordered_;
+};
+
+// Every name table of a scenario.
+struct Names {
+  NameTable sites{"site", "sites"};
+  NameTable terrain{"terrain zone", "terrain zones"};
+  NameTable facilities{"facility", "facilities"};
+  NameTable jobs{"job", "jobs"};
+  NameTable rovers{"rover", "rovers"};
+};
+
+Names CollectNames(const Scenario& scenario, ErrorList& errors) {
+  Names names;
+  for (int i = 0; i < scenario.sites_size(); ++i) {
+    names.sites.Add("sites", i, scenario.sites(i).name(), errors);
+  }
+  for (int i = 0; i < scenario.terrain_size(); ++i) {
+    names.terrain.Add("terrain", i, scenario.terrain(i).name(), errors);
+  }
+  for (int i = 0; i < scenario.facilities_size(); ++i) {
+    names.facilities.Add("facilities", i, scenario.facilities(i).name(), errors);
+  }
+  for (int i = 0; i < scenario.jobs_size(); ++i) {
+    names.jobs.Add("jobs", i, scenario.jobs(i).name(), errors);
+  }
+  for (int i = 0; i < scenario.rovers_size(); ++i) {
+    names.rovers.Add("rovers", i, scenario.rovers(i).name(), errors);
+  }
+  return names;
+}
+
+// Each returns whether the value passed, adding an error otherwise. NaN never passes.
+bool CheckPositive(const std::string& path, double value, ErrorList& errors) {
+  if (value > 0.0 && std::isfinite(value)) return true;
+  errors.Add(path + " = " + Num(value) + ": must be > 0 and finite");
+  return false;
+}
+bool CheckNonNegative(const std::string& path, double value, ErrorList& errors) {
+  if (value >= 0.0 && std::isfinite(value)) return true;
+  errors.Add(path + " = " + Num(value) + ": must be >= 0 and finite");
+  return false;
+}
+bool CheckInRange(const std::string& path, int64_t value, int64_t lo, int64_t hi,
+                  std::string_view what, ErrorList& errors) {
+  if (value >= lo && value <= hi) return true;
+  const std::string rule = value < lo ? "must be >= " + Num(lo) : "must be <= " + Num(hi);
+  errors.Add(path + " = " + Num(value) + ": " + rule +
+             (what.empty() ? "" : " (" + std::string(what) + ")"));
+  return false;
+}
+bool CheckTime(const std::string& path, int64_t value, ErrorList& errors) {
+  return CheckInRange(path, value, 0, kMaxScenarioTime, "time units", errors);
+}
+bool CheckCoordinate(const std::string& path, double value, ErrorList& errors) {
+  if (std::isfinite(value) && std::fabs(value) <= kMaxCoordinate) return true;
+  errors.Add(path + " = " + Num(value) + ": must be finite and within +-1e9 m");
+  return false;
+}
+
+void ValidateSites(const Scenario& scenario, ErrorList& errors) {
+  if (scenario.sites_size() == 0) errors.Add("sites is empty: a scenario needs at least one site");
+  for (int i = 0; i < scenario.sites_size(); ++i) {
+    const Site& site = scenario.sites(i);
+    const Where where{"sites", i, site.name()};
+    CheckCoordinate(where.Field("x"), site.x(), errors);
+    CheckCoordinate(where.Field("y"), site.y(), errors);
+  }
+}
+
+void ValidateTerrain(const Scenario& scenario, ErrorList& errors) {
+  for (int i = 0; i < scenario.terrain_size(); ++i) {
+    const TerrainZone& zone = scenario.terrain(i);
+    const Where where{"terrain", i, zone.name()};
+    switch (zone.region_case()) {
+      case TerrainZone::kRectangle: {
+        const Rectangle& r = zone.rectangle();
+        bool finite = true;
+        finite &= CheckCoordinate(where.Field("rectangle.x_min"), r.x_min(), errors);
+        finite &= CheckCoordinate(where.Field("rectangle.y_min"), r.y_min(), errors);
+        finite &= CheckCoordinate(where.Field("rectangle.x_max"), r.x_max(), errors);
+        finite &= CheckCoordinate(where.Field("rectangle.y_max"), r.y_max(), errors);
+        if (finite && !(r.x_min() < r.x_max())) {
+          errors.Add(where.Field("rectangle") + ": x_min = " + Num(r.x_min()) +
+                     " >= x_max = " + Num(r.x_max()) + ": must be x_min < x_max");
+        }
+        if (finite && !(r.y_min() < r.y_max())) {
+          errors.Add(where.Field("rectangle") + ": y_min = " + Num(r.y_min()) +
+                     " >= y_max = " + Num(r.y_max()) + ": must be y_min < y_max");
+        }
+        break;
+      }
+      case TerrainZone::kPolygon: {
+        const Polygon& polygon = zone.polygon();
+        if (polygon.vertices_size() < 3) {
+          errors.Add(where.Field("polygon") + " has " + Num(polygon.vertices_size()) +
+                     " vertices: a polygon needs at least 3");
+          break;
+        }
+        bool finite = true;
+        for (int k = 0; k < polygon.vertices_size(); ++k) {
+          const std::string vertex = "polygon.vertices[" + Num(k) + "]";
+          finite &= CheckCoordinate(where.Field(vertex + ".x"), polygon.vertices(k).x(), errors);
+          finite &= CheckCoordinate(where.Field(vertex + ".y"), polygon.vertices(k).y(), errors);
+        }
+        if (!finite) break;
+        // Shoelace formula: twice the signed area.
+        double twice_area = 0.0;
+        for (int k = 0; k < polygon.vertices_size(); ++k) {
+          const Point& a = polygon.vertices(k);
+          const Point& b = polygon.vertices((k + 1) % polygon.vertices_size());
+          twice_area += a.x() * b.y() - b.x() * a.y();
+        }
+        if (twice_area == 0.0) {
+          errors.Add(where.Field("polygon") +
+                     " has zero area: its vertices must not all lie on one line");
+        }
+        break;
+      }
+      case TerrainZone::REGION_NOT_SET:
+        errors.Add(where.Self() + " has no region: set rectangle or polygon");
+        break;
+    }
+    if (!(zone.speed_factor() > 0.0 && zone.speed_factor() <= 1.0)) {
+      errors.Add(where.Field("speed_factor") + " = " + Num(zone.speed_factor()) +
+                 ": must be in (0, 1] (the share of nominal speed kept inside the zone)");
+    }
+    if (!(zone.slip_probability() >= 0.0 && zone.slip_probability() <= 1.0)) {
+      errors.Add(where.Field("slip_probability") + " = " + Num(zone.slip_probability()) +
+                 ": must be in [0, 1]");
+    }
+    CheckNonNegative(where.Field("slip_size_m"), zone.slip_size_m(), errors);
+  }
+}
+
+void ValidateFacilities(const Scenario& scenario, const Names& names, ErrorList& errors) {
+  for (int i = 0; i < scenario.facilities_size(); ++i) {
+    const Facility& facility = scenario.facilities(i);
+    const Where where{"facilities", i, facility.name()};
+    names.sites.Resolve(where.Field("site"), facility.site(), errors);
+  }
+}
+
+void ValidateJobs(const Scenario& scenario, const Names& names, ErrorList& errors) {
+  for (int i = 0; i < scenario.jobs_size(); ++i) {
+    const Job& job = scenario.jobs(i);
+    const Where where{"jobs", i, job.name()};
+    names.sites.Resolve(where.Field("origin"), job.origin(), errors);
+    names.sites.Resolve(where.Field("destination"), job.destination(), errors);
+    std::map<std::string, int> first_operation_on;  // facility name -> operation index
+    for (int k = 0; k < job.operations_size(); ++k) {
+      const Operation& operation = job.operations(k);
+      const std::string path = "operations[" + Num(k) + "]";
+      CheckTime(where.Field(path + ".processing_time"), operation.processing_time(), errors);
+      if (names.facilities.Resolve(where.Field(path + ".facility"), operation.facility(), errors) <
+          0) {
+        continue;
+      }
+      const auto [it, inserted] = first_operation_on.emplace(operation.facility(), k);
+      if (!inserted) {
+        errors.Add(where.Self() + " visits facility " + Quote(operation.facility()) +
+                   " twice (operations[" + Num(it->second) + "] and " + path +
+                   "): a job's operations are on distinct facilities");
+      }
+    }
+  }
+}
+
+double Distance(const Site& a, const Site& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
+
+// The rover's battery as core sees it (to share core's floor()).
+core::RoverSpec BatteryOf(const Rover& rover) {
+  core::RoverSpec spec;
+  spec.battery_capacity = rover.battery_capacity();
+  spec.usage_threshold = rover.has_usage_threshold() ? rover.usage_threshold() : 1.0;
+  spec.initial_level = rover.has_initial_level() ? rover.initial_level() : rover.battery_capacity();
+  return spec;
+}
+
+// Returns, per rover, whether its numbers are all valid (later rules build on them).
+std::vector<bool> ValidateRovers(const Scenario& scenario, const Names& names, ErrorList& errors) {
+  if (scenario.rovers_size() == 0)
+    errors.Add("rovers is empty: a scenario needs at least one rover");
+  // The longest straight-line trip bounds every rover's travel time and trip energy.
+  double longest = 0.0;
+  int longest_from = 0;
+  int longest_to = 0;
+  // Sites with bad coordinates have their own errors; they bound nothing.
+  const auto placed = [&scenario](int i) {
+    const Site& site = scenario.sites(i);
+    return std::isfinite(site.x()) && std::isfinite(site.y()) &&
+           std::fabs(site.x()) <= kMaxCoordinate && std::fabs(site.y()) <= kMaxCoordinate;
+  };
+  for (int a = 0; a < scenario.sites_size(); ++a) {
+    for (int b = a + 1; b < scenario.sites_size(); ++b) {
+      if (!placed(a) || !placed(b)) continue;
+      const double d = Distance(scenario.sites(a), scenario.sites(b));
+      if (d > longest) {
+        longest = d;
+        longest_from = a;
+        longest_to = b;
+      }
+    }
+  }
+  const std::string longest_trip =
+      scenario.sites_size() < 2
+          ? ""
+          : "the trip from " + Quote(scenario.sites(longest_from).name()) + " to " +
+                Quote(scenario.sites(longest_to).name()) + " (" + Num(longest) + " m)";
+
+  std::vector<bool> valid(static_cast<size_t>(scenario.rovers_size()), false);
+  for (int i = 0; i < scenario.rovers_size(); ++i) {
+    const Rover& rover = scenario.rovers(i);
+    const Where where{"rovers", i, rover.name()};
+    bool ok = names.sites.Resolve(where.Field("depot"), rover.depot(), errors) >= 0;
+    const bool speed_ok = CheckPositive(where.Field("speed"), rover.speed(), errors);
+    ok &= speed_ok;
+    ok &= CheckTime(where.Field("load_duration"), rover.load_duration(), errors);
+    ok &= CheckTime(where.Field("unload_duration"), rover.unload_duration(), errors);
+    ok &= CheckInRange(where.Field("capacity"), rover.capacity(), 1, 1'000'000,
+                       "items carried at once", errors);
+    const bool battery_ok = CheckInRange(where.Field("battery_capacity"), rover.battery_capacity(),
+                                         0, kMaxBatteryCapacity, "energy units", errors);
+    ok &= battery_ok;
+    const bool load_ok = CheckInRange(where.Field("energy_per_load"), rover.energy_per_load(), 0,
+                                      kMaxBatteryCapacity, "energy units", errors);
+    const bool unload_ok = CheckInRange(where.Field("energy_per_unload"), rover.energy_per_unload(),
+                                        0, kMaxBatteryCapacity, "energy units", errors);
+    const bool metre_ok =
+        CheckNonNegative(where.Field("energy_per_metre"), rover.energy_per_metre(), errors);
+    ok &= load_ok && unload_ok && metre_ok;
+    ok &= CheckInRange(where.Field("charge_rate"), rover.charge_rate(), 0, kMaxBatteryCapacity,
+                       "energy units per time unit", errors);
+    bool threshold_ok = true;
+    if (rover.has_usage_threshold() &&
+        !(rover.usage_threshold() > 0.0 && rover.usage_threshold() <= 1.0)) {
+      errors.Add(
+          where.Field("usage_threshold") + " = " + Num(rover.usage_threshold()) +
+          ": must be in (0, 1] (the share of the battery that may be used; leave it unset for 1)");
+      threshold_ok = false;
+    }
+    ok &= threshold_ok;
+
+    if (battery_ok && threshold_ok) {
+      const core::RoverSpec battery = BatteryOf(rover);
+      const int64_t floor = battery.floor();
+      const int64_t usable = battery.battery_capacity - floor;
+      const std::string usable_text = "usable battery " + Num(usable) + " (battery_capacity " +
+                                      Num(battery.battery_capacity) + " - floor " + Num(floor) +
+                                      ")";
+      if (rover.has_initial_level()) {
+        if (rover.initial_level() > rover.battery_capacity()) {
+          errors.Add(where.Field("initial_level") + " = " + Num(rover.initial_level()) +
+                     " > battery_capacity = " + Num(rover.battery_capacity()) +
+                     ": a battery cannot hold more than its capacity; lower initial_level or leave "
+                     "it unset (full)");
+          ok = false;
+        } else if (rover.initial_level() < floor) {
+          errors.Add(where.Field("initial_level") + " = " + Num(rover.initial_level()) +
+                     " < floor = " + Num(floor) +
+                     " (battery_capacity * (1 - usage_threshold)): the level may never be below "
+                     "the floor; raise initial_level or usage_threshold");
+          ok = false;
+        }
+      }
+      // The level never exceeds the capacity, so no wait makes a larger consumption fit.
+      if (load_ok && rover.energy_per_load() > usable) {
+        errors.Add(where.Field("energy_per_load") + " = " + Num(rover.energy_per_load()) + " > " +
+                   usable_text +
+                   ": no load could ever start; lower energy_per_load or raise battery_capacity or "
+                   "usage_threshold");
+        ok = false;
+      }
+      if (unload_ok && rover.energy_per_unload() > usable) {
+        errors.Add(
+            where.Field("energy_per_unload") + " = " + Num(rover.energy_per_unload()) + " > " +
+            usable_text +
+            ": no unload could ever start; lower energy_per_unload or raise battery_capacity or "
+            "usage_threshold");
+        ok = false;
+      }
+    }
+    if (!scenario.has_travel() && speed_ok &&
+        longest / rover.speed() > static_cast<double>(kMaxScenarioTime)) {
+      errors.Add(where.Field("speed") + " = " + Num(rover.speed()) + " makes " + longest_trip +
+                 " take more than 1e12 time units: raise speed");
+      ok = false;
+    }
+    if (metre_ok && longest * rover.energy_per_metre() > static_cast<double>(kMaxBatteryCapacity)) {
+      errors.Add(where.Field("energy_per_metre") + " = " + Num(rover.energy_per_metre()) +
+                 " makes " + longest_trip +
+                 " cost more than 1e15 energy units: lower energy_per_metre");
+      ok = false;
+    }
+    valid[static_cast<size_t>(i)] = ok;
+  }
+  return valid;
+}
+
+// A rover that never charges must do all of a job's loads and unloads on its initial
+// charge; a job that no rover can do that way is infeasible.
+void ValidateJobEnergy(const Scenario& scenario, const std::vector<bool>& rover_valid,
+                       ErrorList& errors) {
+  for (int r = 0; r < scenario.rovers_size(); ++r) {
+    if (!rover_valid[static_cast<size_t>(r)]) return;
+  }
+  if (scenario.rovers_size() == 0) return;
+  for (int j = 0; j < scenario.jobs_size(); ++j) {
+    const Job& job = scenario.jobs(j);
+    const int64_t count = job.operations_size() + 1;
+    std::string reasons;
+    bool some_rover_can = false;
+    for (const Rover& rover : scenario.rovers()) {
+      const core::RoverSpec battery = BatteryOf(rover);
+      const int64_t can_use = battery.initial_level - battery.floor();
+      // Doubles: the exact sum may exceed int64 before it is compared.
+      const double need =
+          static_cast<double>(count) * (static_cast<double>(rover.energy_per_load()) +
+                                        static_cast<double>(rover.energy_per_unload()));
+      if (rover.charge_rate() > 0 || need <= static_cast<double>(can_use)) {
+        some_rover_can = true;
+        break;
+      }
+      if (!reasons.empty()) reasons += "; ";
+      reasons += "rover " + Quote(rover.name()) + " needs " + Num(count) + " * " +
+                 Num(rover.energy_per_load()) + " + " + Num(count) + " * " +
+                 Num(rover.energy_per_unload()) + " = " +
+                 (need < 9e18 ? Num(static_cast<int64_t>(need)) : Num(need)) +
+                 " energy units but can use only initial_level " + Num(battery.initial_level) +
+                 " - floor " + Num(battery.floor()) + " = " + Num(can_use) +
+                 ", and charge_rate = 0";
+    }
+    if (some_rover_can) continue;
+    errors.Add(Where{"jobs", j, job.name()}.Self() + ": no rover can do its " + Num(count) +
+               " loads and " + Num(count) + " unloads without recharging: " + reasons +
+               ": lower the load/unload energies, raise battery_capacity or usage_threshold, or "
+               "give a rover a "
+               "charge_rate");
+  }
+}
+
+void ValidateTravel(const Scenario& scenario, const Names& names, ErrorList& errors) {
+  if (!scenario.has_travel()) return;
+  const TravelMatrix& travel = scenario.travel();
+  const int n = scenario.sites_size();
+  bool square = true;
+  // Column order: every site once.
+  std::vector<int> column_site;  // column -> site index
+  std::map<std::string, int> column_of;
+  for (int c = 0; c < travel.sites_size(); ++c) {
+    const std::string path = "travel.sites[" + Num(c) + "]";
+    const int site = names.sites.Resolve(path, travel.sites(c), errors);
+    if (site < 0) {
+      square = false;
+      continue;
+    }
+    const auto [it, inserted] = column_of.emplace(travel.sites(c), c);
+    if (!inserted) {
+      errors.Add(path + " = " + Quote(travel.sites(c)) + ": already travel.sites[" +
+                 Num(it->second) + "]: list every site exactly once");
+      square = false;
+    }
+    column_site.push_back(site);
+  }
+  for (const Site& site : scenario.sites()) {
+    if (!site.name().empty() && column_of.count(site.name()) == 0) {
+      errors.Add("travel.sites lacks site " + Quote(site.name()) +
+                 ": list every site exactly once (" + Num(travel.sites_size()) + " names for " +
+                 Num(n) + " sites)");
+      square = false;
+    }
+  }
+  // One row per site, one time per column.
+  std::map<std::string, int> row_of;
+  for (int r = 0; r < travel.rows_size(); ++r) {
+    const TravelRow& row = travel.rows(r);
+    const std::string path = "travel.rows[" + Num(r) + "]";
+    if (names.sites.Resolve(path + ".from", row.from(), errors) < 0) {
+      square = false;
+      continue;
+    }
+    const auto [it, inserted] = row_of.emplace(row.from(), r);
+    if (!inserted) {
+      errors.Add(path + ".from = " + Quote(row.from()) + ": already travel.rows[" +
+                 Num(it->second) + "].from: give one row per site");
+      square = false;
+    }
+    if (row.times_size() != travel.sites_size()) {
+      errors.Add(path + " " + Quote(row.from()) + " has " + Num(row.times_size()) +
+                 " times but travel.sites has " + Num(travel.sites_size()) +
+                 " columns: give one time per column");
+      square = false;
+    }
+  }
+  for (const Site& site : scenario.sites()) {
+    if (!site.name().empty() && row_of.count(site.name()) == 0) {
+      errors.Add("travel.rows lacks a row from site " + Quote(site.name()) +
+                 ": give one row per site (" + Num(travel.rows_size()) + " rows for " + Num(n) +
+                 " sites)");
+      square = false;
+    }
+  }
+  if (!square || static_cast<int>(column_site.size()) != n) return;
+
+  // t[a][b] in scenario site order; names for messages.
+  std::vector<std::vector<int64_t>> t(static_cast<size_t>(n),
+                                      std::vector<int64_t>(static_cast<size_t>(n), 0));
+  for (int a = 0; a < n; ++a) {
+    const TravelRow& row = travel.rows(row_of.at(scenario.sites(a).name()));
+    for (int c = 0; c < n; ++c) {
+      t[static_cast<size_t>(a)][static_cast<size_t>(column_site[static_cast<size_t>(c)])] =
+          row.times(c);
+    }
+  }
+  auto cell = [&](int a, int b) {
+    return "travel[" + Quote(scenario.sites(a).name()) + "][" + Quote(scenario.sites(b).name()) +
+           "]";
+  };
+  bool values_ok = true;
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b < n; ++b) {
+      const int64_t value = t[static_cast<size_t>(a)][static_cast<size_t>(b)];
+      if (a == b && value != 0) {
+        errors.Add(cell(a, b) + " = " + Num(value) +
+                   ": must be 0 (a site is no distance from itself)");
+        values_ok = false;
+      } else if (!CheckTime(cell(a, b), value, errors)) {
+        values_ok = false;
+      }
+    }
+  }
+  if (!values_ok) return;
+  int violations = 0;
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b < n; ++b) {
+      for (int c = 0; c < n; ++c) {
+        if (a == b || b == c || a == c) continue;
+        const int64_t direct = t[static_cast<size_t>(a)][static_cast<size_t>(c)];
+        const int64_t first = t[static_cast<size_t>(a)][static_cast<size_t>(b)];
+        const int64_t second = t[static_cast<size_t>(b)][static_cast<size_t>(c)];
+        if (direct <= first + second) continue;
+        if (++violations <= kMaxTriangleMessages) {
+          errors.Add(cell(a, c) + " = " + Num(direct) + " > " + cell(a, b) + " + " + cell(b, c) +
+                     " = " + Num(first) + " + " + Num(second) +
+                     ": the travel matrix must satisfy the triangle inequality");
+        }
+      }
+    }
+  }
+  if (violations > kMaxTriangleMessages) {
+    errors.Add("... and " + Num(violations - kMaxTriangleMessages) +
+               " more triangle inequality violations in travel");
+  }
+}
+
+void ValidateActivity(const std::string& path, const ActivityRef& activity,
+                      const Scenario& scenario, const Names& names, ErrorList& errors) {
+  const int job = names.jobs.Resolve(path + ".job", activity.job(), errors);
+  const int n = job < 0 ? 0 : scenario.jobs(job).operations_size();
+  int lo = 0;
+  int hi = 0;
+  std::string kind;
+  switch (activity.kind()) {
+    case ActivityRef::LOAD:
+      lo = 0, hi = n, kind = "LOAD";
+      break;
+    case ActivityRef::UNLOAD:
+      lo = 1, hi = n + 1, kind = "UNLOAD";
+      break;
+    case ActivityRef::PROCESS:
+      lo = 1, hi = n, kind = "PROCESS";
+      break;
+    default:
+      errors.Add(path + ".kind is not set: say LOAD, UNLOAD or PROCESS");
+      return;
+  }
+  if (job < 0) return;
+  if (activity.index() < lo || activity.index() > hi) {
+    const std::string range =
+        lo > hi ? "so it has no PROCESS activity"
+                : "so a " + kind + " index is in [" + Num(lo) + ", " + Num(hi) + "]";
+    errors.Add(path + ".index = " + Num(activity.index()) + ": job " + Quote(activity.job()) +
+               " has " + Num(n) + " operations, " + range);
+  }
+}
+
+// An outage over [from, to) announced at `time`.
+void ValidateOutage(const std::string& path, int64_t time, int64_t from, int64_t to,
+                    ErrorList& errors) {
+  if (!CheckTime(path + ".from", from, errors) || !CheckTime(path + ".to", to, errors)) return;
+  if (from >= to) {
+    errors.Add(path + ": from = " + Num(from) + ", to = " + Num(to) +
+               ": must be from < to (the interval [from, to))");
+  } else if (from < time) {
+    errors.Add(path + ".from = " + Num(from) + " < time = " + Num(time) +
+               ": an outage cannot begin before the event that announces it");
+  }
+}
+
+void ValidateEvents(const google::protobuf::RepeatedPtrField<Event>& events,
+                    const RandomCampaign* campaign, const Scenario& scenario, const Names& names,
+                    ErrorList& errors) {
+  for (int i = 0; i < events.size(); ++i) {
+    const Event& event = events.Get(i);
+    const std::string path = "events[" + Num(i) + "]";
+    CheckTime(path + ".time", event.time(), errors);
+    switch (event.kind_case()) {
+      case Event::kActivityDelay: {
+        const std::string sub = path + ".activity_delay";
+        ValidateActivity(sub + ".activity", event.activity_delay().activity(), scenario, names,
+                         errors);
+        CheckInRange(sub + ".amount", event.activity_delay().amount(), 1, kMaxScenarioTime,
+                     "time units", errors);
+        break;
+      }
+      case Event::kDurationChange: {
+        const std::string sub = path + ".duration_change";
+        ValidateActivity(sub + ".activity", event.duration_change().activity(), scenario, names,
+                         errors);
+        CheckInRange(sub + ".extra", event.duration_change().extra(), 1, kMaxScenarioTime,
+                     "time units", errors);
+        break;
+      }
+      case Event::kFacilityBreakdown: {
+        const FacilityBreakdown& breakdown = event.facility_breakdown();
+        const std::string sub = path + ".facility_breakdown";
+        names.facilities.Resolve(sub + ".facility", breakdown.facility(), errors);
+        ValidateOutage(sub, event.time(), breakdown.from(), breakdown.to(), errors);
+        break;
+      }
+      case Event::kCapacityLoss: {
+        const CapacityLoss& loss = event.capacity_loss();
+        const std::string sub = path + ".capacity_loss";
+        const int rover = names.rovers.Resolve(sub + ".rover", loss.rover(), errors);
+        if (rover >= 0) {
+          CheckInRange(sub + ".amount", loss.amount(), 1, scenario.rovers(rover).capacity(),
+                       "items; rover " + Quote(loss.rover()) + " has capacity " +
+                           Num(scenario.rovers(rover).capacity()),
+                       errors);
+        }
+        ValidateOutage(sub, event.time(), loss.from(), loss.to(), errors);
+        break;
+      }
+      case Event::kEnergyLoss: {
+        const std::string sub = path + ".energy_loss";
+        names.rovers.Resolve(sub + ".rover", event.energy_loss().rover(), errors);
+        CheckInRange(sub + ".amount", event.energy_loss().amount(), 1, kMaxBatteryCapacity,
+                     "energy units", errors);
+        break;
+      }
+      case Event::KIND_NOT_SET:
+        errors.Add(path +
+                   " has no kind: set one of activity_delay, duration_change, facility_breakdown, "
+                   "capacity_loss, energy_loss");
+        break;
+    }
+  }
+  if (campaign == nullptr) return;
+  const std::string prefix = "random_events.";
+  CheckTime(prefix + "max_delay", campaign->max_delay(), errors);
+  CheckTime(prefix + "max_extra", campaign->max_extra(), errors);
+  CheckTime(prefix + "max_outage", campaign->max_outage(), errors);
+  CheckInRange(prefix + "max_energy_loss", campaign->max_energy_loss(), 0, kMaxBatteryCapacity,
+               "energy units", errors);
+  // Each kind with a positive rate draws magnitudes in [1, its max_*].
+  struct Kind {
+    std::string_view rate_field;
+    double rate;
+    std::string_view max_field;
+    int64_t max;
+  };
+  const Kind kinds[] = {
+      {"activity_delay_rate", campaign->activity_delay_rate(), "max_delay", campaign->max_delay()},
+      {"duration_change_rate", campaign->duration_change_rate(), "max_extra",
+       campaign->max_extra()},
+      {"facility_breakdown_rate", campaign->facility_breakdown_rate(), "max_outage",
+       campaign->max_outage()},
+      {"capacity_loss_rate", campaign->capacity_loss_rate(), "max_outage", campaign->max_outage()},
+      {"energy_loss_rate", campaign->energy_loss_rate(), "max_energy_loss",
+       campaign->max_energy_loss()},
+  };
+  for (const Kind& kind : kinds) {
+    const std::string rate_path = prefix + std::string(kind.rate_field);
+    if (!CheckNonNegative(rate_path, kind.rate, errors)) continue;
+    if (kind.rate > 0.0 && kind.max == 0) {
+      errors.Add(prefix + std::string(kind.max_field) + " = 0 while " +
+                 std::string(kind.rate_field) + " = " + Num(kind.rate) +
+                 ": must be >= 1 (magnitudes are drawn in [1, " + std::string(kind.max_field) +
+                 "]); set it or make the rate 0");
+    }
+  }
+}
+
+}  // namespace
+
+core::Status ValidateScenario(const Scenario& scenario) {
+  ErrorList errors;
+  const Names names = CollectNames(scenario, errors);
+  ValidateSites(scenario, errors);
+  ValidateTerrain(scenario, errors);
+  ValidateFacilities(scenario, names, errors);
+  ValidateJobs(scenario, names, errors);
+  const std::vector<bool> rover_valid = ValidateRovers(scenario, names, errors);
+  ValidateJobEnergy(scenario, rover_valid, errors);
+  ValidateTravel(scenario, names, errors);
+  ValidateEvents(scenario.events(),
+                 scenario.has_random_events() ? &scenario.random_events() : nullptr, scenario,
+                 names, errors);
+  if (scenario.has_planning()) {
+    CheckInRange("planning.max_fail", scenario.planning().max_fail(), 0, 1'000'000'000,
+                 "iterations", errors);
+    CheckNonNegative("planning.time_limit_s", scenario.planning().time_limit_s(), errors);
+  }
+  return errors.ToStatus();
+}
+
+core::Status ValidateEventScript(const Scenario& scenario, const EventScript& script) {
+  ErrorList errors;
+  ErrorList ignored;  // the scenario's own errors are ValidateScenario's business
+  const Names names = CollectNames(scenario, ignored);
+  ValidateEvents(script.events(), script.has_random_events() ? &script.random_events() : nullptr,
+                 scenario, names, errors);
+  return errors.ToStatus();
+}
+
+}  // namespace roverloop::proto

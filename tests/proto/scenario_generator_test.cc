@@ -1,0 +1,147 @@
+#include "proto/scenario_generator.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+#include "proto/energy_bounds.h"
+#include "proto/scenario_loader.h"
+
+namespace roverloop::proto {
+namespace {
+
+// MakeGeneratedScenario({.seed = 7}) as first drawn (with libstdc++ 12).
+constexpr char kPinnedPositions[] =
+    "depot(111,66) store_in(105,162) store_out(136,6) bay1(30,199) bay2(30,110) bay3(163,126) "
+    "bay4(123,96) ";
+constexpr char kPinnedJobs[] =
+    "j1: lab2/42 lab1/89 lab3/63; j2: lab1/101 lab2/114 lab4/48; j3: lab3/79 lab4/31 lab2/35 "
+    "lab1/39; "
+    "j4: lab2/52 lab4/49 lab1/82 lab3/89; j5: lab4/100 lab1/87 lab2/55; j6: lab1/90 lab4/26 "
+    "lab3/31 lab2/117; ";
+
+TEST(MakeGeneratedScenarioTest, SameSeedGivesTheSameText) {
+  GeneratorOptions options;
+  options.seed = 12345;
+  const std::string first = ScenarioToText(MakeGeneratedScenario(options));
+  EXPECT_EQ(first, ScenarioToText(MakeGeneratedScenario(options)));
+  options.seed = 12346;
+  EXPECT_NE(first, ScenarioToText(MakeGeneratedScenario(options)));
+}
+
+// Pins one instance: the draws must not change across standard libraries or releases
+// (a change here changes every generated family; do it on purpose only).
+TEST(MakeGeneratedScenarioTest, DrawsArePinned) {
+  GeneratorOptions options;
+  options.seed = 7;
+  const Scenario scenario = MakeGeneratedScenario(options);
+  ASSERT_EQ(scenario.sites_size(), 7);
+  std::string positions;
+  for (const Site& site : scenario.sites()) {
+    positions += site.name() + "(" + std::to_string(static_cast<int>(site.x())) + "," +
+                 std::to_string(static_cast<int>(site.y())) + ") ";
+  }
+  std::string jobs;
+  for (const Job& job : scenario.jobs()) {
+    jobs += job.name() + ":";
+    for (const Operation& operation : job.operations()) {
+      jobs += " " + operation.facility() + "/" + std::to_string(operation.processing_time());
+    }
+    jobs += "; ";
+  }
+  EXPECT_EQ(positions, kPinnedPositions);
+  EXPECT_EQ(jobs, kPinnedJobs);
+}
+
+// One test over the cross product: every option combination, many seeds.
+TEST(MakeGeneratedScenarioTest, ValidTightOrLooseAndMetricForManySeedsAndAllCombos) {
+  int instances = 0;
+  for (BatteryRegime battery : {BatteryRegime::kTight, BatteryRegime::kLoose}) {
+    for (int capacity : {1, 2, 3}) {
+      for (auto [min_ops, max_ops] :
+           {std::pair{0, 0}, std::pair{1, 2}, std::pair{3, 4}, std::pair{2, 5}}) {
+        for (int rovers : {1, 2}) {
+          for (int jobs : {2, 7}) {
+            for (uint64_t seed = 1; seed <= 6; ++seed) {
+              GeneratorOptions options;
+              options.battery = battery;
+              options.capacity = capacity;
+              options.min_operations = min_ops;
+              options.max_operations = max_ops;
+              options.facilities = 5;
+              options.rovers = rovers;
+              options.jobs = jobs;
+              options.seed = seed * 7919;
+              ASSERT_TRUE(ValidateGeneratorOptions(options).ok());
+              const Scenario scenario = MakeGeneratedScenario(options);
+              SCOPED_TRACE(scenario.name());
+              const core::Status valid = ValidateScenario(scenario);
+              ASSERT_TRUE(valid.ok()) << valid.message();
+              core::StatusOr<core::RobotProblem> problem = MakeRobotProblem(scenario);
+              ASSERT_TRUE(problem.ok());
+              ASSERT_EQ(problem->jobs.size(), static_cast<size_t>(jobs));
+              ASSERT_EQ(problem->rovers.size(), static_cast<size_t>(rovers));
+              for (const core::RobotJob& job : problem->jobs) {
+                ASSERT_GE(job.operations.size(), static_cast<size_t>(min_ops));
+                ASSERT_LE(job.operations.size(), static_cast<size_t>(max_ops));
+                std::set<int> facilities;
+                for (const core::RobotOperation& operation : job.operations)
+                  facilities.insert(operation.facility);
+                ASSERT_EQ(facilities.size(), job.operations.size());
+              }
+              for (const auto& travel : problem->travel) {
+                for (size_t a = 0; a < travel.size(); ++a) {
+                  for (size_t b = 0; b < travel.size(); ++b) {
+                    for (size_t c = 0; c < travel.size(); ++c)
+                      ASSERT_LE(travel[a][c], travel[a][b] + travel[b][c]);
+                  }
+                }
+              }
+              const MissionEnergyBounds bounds = CalcMissionEnergyBounds(*problem);
+              if (battery == BatteryRegime::kTight) {
+                ASSERT_TRUE(bounds.must_wait_to_recharge());
+                ASSERT_FALSE(bounds.never_waits_to_recharge());
+                // Feasible by waiting: every single consumption fits in the usable battery.
+                const core::RoverSpec& rover = problem->rovers[0];
+                const int64_t usable = rover.battery_capacity - rover.floor();
+                ASSERT_LE(rover.energy_per_load, usable);
+                for (const auto& row : problem->transport_energy[0]) {
+                  for (int64_t energy : row) ASSERT_LE(energy, usable);
+                }
+              } else {
+                ASSERT_TRUE(bounds.never_waits_to_recharge());
+                ASSERT_FALSE(bounds.must_wait_to_recharge());
+              }
+              ++instances;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(instances, 2 * 3 * 4 * 2 * 2 * 6);
+}
+
+TEST(ValidateGeneratorOptionsTest, NamesEachBadOption) {
+  GeneratorOptions options;
+  EXPECT_TRUE(ValidateGeneratorOptions(options).ok());
+  options.jobs = 0;
+  options.capacity = 0;
+  options.max_operations = 6;
+  EXPECT_EQ(ValidateGeneratorOptions(options).message(),
+            "jobs = 0: must be in [1, 10000]\n"
+            "capacity = 0: must be in [1, 1000]\n"
+            "max_operations = 6 > facilities = 4: a job's operations are on distinct facilities\n"
+            "jobs = 0 < rovers = 1: a tight battery needs at least one job per rover (idle rovers' "
+            "batteries "
+            "would cover the mission)");
+  options = GeneratorOptions();
+  options.min_operations = 3;
+  options.max_operations = 2;
+  EXPECT_EQ(ValidateGeneratorOptions(options).message(),
+            "max_operations = 2 < min_operations = 3: the range of operations per job is empty");
+}
+
+}  // namespace
+}  // namespace roverloop::proto

@@ -1,0 +1,448 @@
+#include "proto/scenario_validator.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "proto/scenario_loader.h"
+
+namespace roverloop::proto {
+namespace {
+
+// A valid scenario each test breaks in one way.
+constexpr char kBase[] = R"pb(
+  name: "base"
+  sites { name: "depot" x: 0 y: 0 }
+  sites { name: "a" x: 3 y: 0 }
+  sites { name: "b" x: 3 y: 4 }
+  sites { name: "c" x: 0 y: 4 }
+  facilities { name: "lab1" site: "a" }
+  facilities { name: "lab2" site: "b" }
+  jobs {
+    name: "j1"
+    origin: "depot"
+    operations { facility: "lab1" processing_time: 5 }
+    operations { facility: "lab2" processing_time: 7 }
+    destination: "c"
+  }
+  jobs {
+    name: "j2"
+    origin: "c"
+    operations { facility: "lab2" processing_time: 3 }
+    destination: "depot"
+  }
+  rovers {
+    name: "r1"
+    depot: "depot"
+    speed: 1
+    load_duration: 2
+    unload_duration: 1
+    capacity: 2
+    energy_per_load: 4
+    energy_per_unload: 3
+    energy_per_metre: 0.5
+    battery_capacity: 100
+    usage_threshold: 0.8
+    charge_rate: 1
+  }
+)pb";
+
+Scenario Base(const std::string& extra = "") {
+  core::StatusOr<Scenario> scenario =
+      ParseScenarioText(std::string(kBase) + extra, "base.textproto");
+  EXPECT_TRUE(scenario.ok()) << scenario.status().message();
+  return scenario.ok() ? *scenario : Scenario();
+}
+
+std::string Errors(const Scenario& scenario) {
+  const core::Status status = ValidateScenario(scenario);
+  return status.ok() ? "ok" : status.message();
+}
+
+TEST(ValidateScenarioTest, BaseIsValid) { EXPECT_EQ(Errors(Base()), "ok"); }
+
+TEST(ValidateScenarioTest, NonPositiveSpeed) {
+  Scenario scenario = Base();
+  scenario.mutable_rovers(0)->set_speed(-1);
+  EXPECT_EQ(Errors(scenario), "rovers[0] 'r1': speed = -1: must be > 0 and finite");
+}
+
+TEST(ValidateScenarioTest, UnnamedEntitiesArePathedByIndexAlone) {
+  Scenario scenario = Base();
+  scenario.mutable_rovers(0)->set_name("");
+  scenario.mutable_rovers(0)->set_speed(0);
+  EXPECT_EQ(Errors(scenario),
+            "rovers[0].name is empty: every rover needs a unique name\n"
+            "rovers[0].speed = 0: must be > 0 and finite");
+}
+
+TEST(ValidateScenarioTest, OperationOnUnknownFacility) {
+  Scenario scenario = Base();
+  scenario.mutable_jobs(1)->mutable_operations(0)->set_facility("lab9");
+  EXPECT_EQ(Errors(scenario),
+            "jobs[1] 'j2': operations[0].facility = 'lab9': no such facility (facilities are: "
+            "lab1, lab2)");
+}
+
+TEST(ValidateScenarioTest, JobVisitsAFacilityTwice) {
+  Scenario scenario = Base();
+  Operation* again = scenario.mutable_jobs(0)->add_operations();
+  again->set_facility("lab1");
+  again->set_processing_time(1);
+  EXPECT_EQ(Errors(scenario),
+            "jobs[0] 'j1' visits facility 'lab1' twice (operations[0] and operations[2]): a job's "
+            "operations "
+            "are on distinct facilities");
+}
+
+TEST(ValidateScenarioTest, DuplicateNames) {
+  Scenario scenario = Base(R"pb(
+    sites { name: "c" x: 9 y: 9 }
+    facilities { name: "lab2" site: "c" }
+  )pb");
+  EXPECT_EQ(Errors(scenario),
+            "sites[4].name = 'c': already the name of sites[3]: names must be unique among sites\n"
+            "facilities[2].name = 'lab2': already the name of facilities[1]: names must be unique "
+            "among facilities");
+}
+
+TEST(ValidateScenarioTest, SiteThatDoesNotExist) {
+  Scenario scenario = Base();
+  scenario.mutable_jobs(0)->set_destination("nowhere");
+  scenario.mutable_facilities(0)->set_site("");
+  EXPECT_EQ(Errors(scenario),
+            "facilities[0] 'lab1': site is empty: name a site (sites are: depot, a, b, c)\n"
+            "jobs[0] 'j1': destination = 'nowhere': no such site (sites are: depot, a, b, c)");
+}
+
+TEST(ValidateScenarioTest, UsageThresholdOutsideZeroOne) {
+  Scenario scenario = Base();
+  scenario.mutable_rovers(0)->set_usage_threshold(1.5);
+  EXPECT_EQ(Errors(scenario),
+            "rovers[0] 'r1': usage_threshold = 1.5: must be in (0, 1] (the share of the battery "
+            "that may be used; "
+            "leave it unset for 1)");
+  scenario.mutable_rovers(0)->set_usage_threshold(0);
+  EXPECT_EQ(Errors(scenario),
+            "rovers[0] 'r1': usage_threshold = 0: must be in (0, 1] (the share of the battery that "
+            "may be used; "
+            "leave it unset for 1)");
+}
+
+TEST(ValidateScenarioTest, InitialLevelAboveCapacity) {
+  Scenario scenario = Base();
+  scenario.mutable_rovers(0)->set_initial_level(120);
+  EXPECT_EQ(Errors(scenario),
+            "rovers[0] 'r1': initial_level = 120 > battery_capacity = 100: a battery cannot hold "
+            "more than its "
+            "capacity; lower initial_level or leave it unset (full)");
+}
+
+TEST(ValidateScenarioTest, InitialLevelBelowFloor) {
+  Scenario scenario = Base();
+  scenario.mutable_rovers(0)->set_initial_level(10);
+  EXPECT_EQ(Errors(scenario),
+            "rovers[0] 'r1': initial_level = 10 < floor = 20 (battery_capacity * (1 - "
+            "usage_threshold)): the level "
+            "may never be below the floor; raise initial_level or usage_threshold");
+}
+
+TEST(ValidateScenarioTest, CapacityBelowOne) {
+  Scenario scenario = Base();
+  scenario.mutable_rovers(0)->set_capacity(0);
+  EXPECT_EQ(Errors(scenario), "rovers[0] 'r1': capacity = 0: must be >= 1 (items carried at once)");
+}
+
+TEST(ValidateScenarioTest, NegativeDurations) {
+  Scenario scenario = Base();
+  scenario.mutable_rovers(0)->set_load_duration(-5);
+  scenario.mutable_jobs(0)->mutable_operations(1)->set_processing_time(-3);
+  EXPECT_EQ(Errors(scenario),
+            "jobs[0] 'j1': operations[1].processing_time = -3: must be >= 0 (time units)\n"
+            "rovers[0] 'r1': load_duration = -5: must be >= 0 (time units)");
+}
+
+TEST(ValidateScenarioTest, SingleLoadAboveUsableBattery) {
+  Scenario scenario = Base();
+  scenario.mutable_rovers(0)->set_energy_per_load(90);
+  EXPECT_EQ(Errors(scenario),
+            "rovers[0] 'r1': energy_per_load = 90 > usable battery 80 (battery_capacity 100 - "
+            "floor 20): no load "
+            "could ever start; lower energy_per_load or raise battery_capacity or usage_threshold");
+}
+
+TEST(ValidateScenarioTest, JobLoadsAndUnloadsExceedBatteryWithoutCharging) {
+  Scenario scenario = Base();
+  scenario.mutable_rovers(0)->set_charge_rate(0);
+  scenario.mutable_rovers(0)->set_energy_per_load(15);
+  scenario.mutable_rovers(0)->set_energy_per_unload(12);
+  // j1: 3 loads and 3 unloads = 81 > 80; j2: 2 and 2 = 54 fits.
+  EXPECT_EQ(Errors(scenario),
+            "jobs[0] 'j1': no rover can do its 3 loads and 3 unloads without recharging: rover "
+            "'r1' needs 3 * 15 + "
+            "3 * 12 = 81 energy units but can use only initial_level 100 - floor 20 = 80, and "
+            "charge_rate = 0: "
+            "lower the load/unload energies, raise battery_capacity or usage_threshold, or give a "
+            "rover a "
+            "charge_rate");
+  // With charging, the rover waits between consumptions: feasible.
+  scenario.mutable_rovers(0)->set_charge_rate(1);
+  EXPECT_EQ(Errors(scenario), "ok");
+}
+
+TEST(ValidateScenarioTest, NoSitesNoRovers) {
+  EXPECT_EQ(Errors(Scenario()),
+            "sites is empty: a scenario needs at least one site\n"
+            "rovers is empty: a scenario needs at least one rover");
+}
+
+TEST(ValidateScenarioTest, TerrainZones) {
+  Scenario scenario = Base(R"pb(
+    terrain {
+      name: "rocks"
+      rectangle { x_min: 5 y_min: 0 x_max: 1 y_max: 2 }
+      speed_factor: 0
+    }
+    terrain {
+      name: "flat"
+      polygon {
+        vertices { x: 0 y: 0 }
+        vertices { x: 1 y: 1 }
+        vertices { x: 2 y: 2 }
+      }
+      speed_factor: 0.5
+      slip_probability: 2
+    }
+    terrain { name: "void" speed_factor: 1 slip_size_m: -1 }
+  )pb");
+  EXPECT_EQ(Errors(scenario),
+            "terrain[0] 'rocks': rectangle: x_min = 5 >= x_max = 1: must be x_min < x_max\n"
+            "terrain[0] 'rocks': speed_factor = 0: must be in (0, 1] (the share of nominal speed "
+            "kept inside the "
+            "zone)\n"
+            "terrain[1] 'flat': polygon has zero area: its vertices must not all lie on one line\n"
+            "terrain[1] 'flat': slip_probability = 2: must be in [0, 1]\n"
+            "terrain[2] 'void' has no region: set rectangle or polygon\n"
+            "terrain[2] 'void': slip_size_m = -1: must be >= 0 and finite");
+}
+
+TEST(ValidateScenarioTest, NonFiniteCoordinate) {
+  Scenario scenario = Base();
+  scenario.mutable_sites(1)->set_x(std::numeric_limits<double>::infinity());
+  EXPECT_EQ(Errors(scenario), "sites[1] 'a': x = inf: must be finite and within +-1e9 m");
+}
+
+constexpr char kTravel[] = R"pb(
+  travel {
+    sites: [ "depot", "a", "b", "c" ]
+    rows {
+      from: "depot"
+      times: [ 0, 3, 5, 4 ]
+    }
+    rows {
+      from: "a"
+      times: [ 3, 0, 4, 5 ]
+    }
+    rows {
+      from: "b"
+      times: [ 5, 4, 0, 3 ]
+    }
+    rows {
+      from: "c"
+      times: [ 4, 5, 3, 0 ]
+    }
+  }
+)pb";
+
+TEST(ValidateScenarioTest, TravelMatrixIsValid) { EXPECT_EQ(Errors(Base(kTravel)), "ok"); }
+
+TEST(ValidateScenarioTest, TravelMatrixBreakingTriangleInequality) {
+  Scenario scenario = Base(kTravel);
+  // depot -> b direct 20, via a: 3 + 4.
+  scenario.mutable_travel()->mutable_rows(0)->set_times(2, 20);
+  EXPECT_EQ(Errors(scenario),
+            "travel['depot']['b'] = 20 > travel['depot']['a'] + travel['a']['b'] = 3 + 4: the "
+            "travel matrix must "
+            "satisfy the triangle inequality\n"
+            "travel['depot']['b'] = 20 > travel['depot']['c'] + travel['c']['b'] = 4 + 3: the "
+            "travel matrix must "
+            "satisfy the triangle inequality");
+}
+
+TEST(ValidateScenarioTest, TravelMatrixOfTheWrongSize) {
+  Scenario scenario = Base(kTravel);
+  scenario.mutable_travel()->mutable_rows()->RemoveLast();
+  scenario.mutable_travel()->mutable_rows(1)->mutable_times()->RemoveLast();
+  EXPECT_EQ(
+      Errors(scenario),
+      "travel.rows[1] 'a' has 3 times but travel.sites has 4 columns: give one time per column\n"
+      "travel.rows lacks a row from site 'c': give one row per site (3 rows for 4 sites)");
+  scenario = Base(kTravel);
+  scenario.mutable_travel()->mutable_sites()->RemoveLast();
+  scenario.mutable_travel()->add_sites("a");
+  EXPECT_EQ(Errors(scenario),
+            "travel.sites[3] = 'a': already travel.sites[1]: list every site exactly once\n"
+            "travel.sites lacks site 'c': list every site exactly once (4 names for 4 sites)");
+}
+
+TEST(ValidateScenarioTest, TravelMatrixValues) {
+  Scenario scenario = Base(kTravel);
+  scenario.mutable_travel()->mutable_rows(1)->set_times(1, 2);
+  scenario.mutable_travel()->mutable_rows(2)->set_times(0, -1);
+  EXPECT_EQ(Errors(scenario),
+            "travel['a']['a'] = 2: must be 0 (a site is no distance from itself)\n"
+            "travel['b']['depot'] = -1: must be >= 0 (time units)");
+}
+
+TEST(ValidateScenarioTest, PlanningDefaults) {
+  Scenario scenario = Base(R"pb(planning { max_fail: -1 time_limit_s: -2 })pb");
+  EXPECT_EQ(Errors(scenario),
+            "planning.max_fail = -1: must be >= 0 (iterations)\n"
+            "planning.time_limit_s = -2: must be >= 0 and finite");
+}
+
+TEST(ValidateScenarioTest, ListsEveryError) {
+  Scenario scenario = Base();
+  scenario.mutable_rovers(0)->set_speed(0);
+  scenario.mutable_rovers(0)->set_capacity(0);
+  scenario.mutable_rovers(0)->set_charge_rate(-1);
+  const std::string errors = Errors(scenario);
+  EXPECT_EQ(std::count(errors.begin(), errors.end(), '\n'), 2) << errors;
+}
+
+std::string EventErrors(const std::string& events) {
+  const Scenario scenario = Base();
+  core::StatusOr<EventScript> script = ParseEventScriptText(events, "events.textproto");
+  EXPECT_TRUE(script.ok()) << script.status().message();
+  const core::Status status = ValidateEventScript(scenario, *script);
+  // The same events inside the scenario give the same errors.
+  Scenario with_events = scenario;
+  *with_events.mutable_events() = script->events();
+  if (script->has_random_events()) *with_events.mutable_random_events() = script->random_events();
+  EXPECT_EQ(Errors(with_events), status.ok() ? "ok" : status.message());
+  return status.ok() ? "ok" : status.message();
+}
+
+TEST(ValidateEventScriptTest, OneValidEventOfEachKind) {
+  EXPECT_EQ(EventErrors(R"pb(
+              events {
+                time: 0
+                activity_delay {
+                  activity { job: "j1" kind: LOAD index: 2 }
+                  amount: 3
+                }
+              }
+              events {
+                time: 1
+                duration_change {
+                  activity { job: "j2" kind: UNLOAD index: 2 }
+                  extra: 4
+                }
+              }
+              events {
+                time: 2
+                facility_breakdown { facility: "lab1" from: 2 to: 9 }
+              }
+              events {
+                time: 3
+                capacity_loss { rover: "r1" amount: 2 from: 5 to: 6 }
+              }
+              events {
+                time: 4
+                energy_loss { rover: "r1" amount: 10 }
+              }
+              random_events { activity_delay_rate: 0.01 max_delay: 20 }
+            )pb"),
+            "ok");
+}
+
+TEST(ValidateEventScriptTest, ActivityReferences) {
+  EXPECT_EQ(EventErrors(R"pb(
+              events {
+                time: -1
+                activity_delay {
+                  activity { job: "j9" kind: LOAD }
+                  amount: 3
+                }
+              }
+              events {
+                activity_delay {
+                  activity { job: "j1" kind: LOAD index: 3 }
+                  amount: 0
+                }
+              }
+              events {
+                duration_change {
+                  activity { job: "j2" kind: PROCESS index: 0 }
+                  extra: 1
+                }
+              }
+              events {
+                duration_change {
+                  activity { job: "j2" }
+                  extra: 1
+                }
+              }
+            )pb"),
+            "events[0].time = -1: must be >= 0 (time units)\n"
+            "events[0].activity_delay.activity.job = 'j9': no such job (jobs are: j1, j2)\n"
+            "events[1].activity_delay.activity.index = 3: job 'j1' has 2 operations, so a LOAD "
+            "index is in [0, 2]\n"
+            "events[1].activity_delay.amount = 0: must be >= 1 (time units)\n"
+            "events[2].duration_change.activity.index = 0: job 'j2' has 1 operations, so a PROCESS "
+            "index is in "
+            "[1, 1]\n"
+            "events[3].duration_change.activity.kind is not set: say LOAD, UNLOAD or PROCESS");
+}
+
+TEST(ValidateEventScriptTest, OutagesAndRovers) {
+  EXPECT_EQ(EventErrors(R"pb(
+              events {
+                time: 10
+                facility_breakdown { facility: "lab3" from: 5 to: 20 }
+              }
+              events {
+                time: 10
+                facility_breakdown { facility: "lab1" from: 20 to: 20 }
+              }
+              events {
+                time: 0
+                capacity_loss { rover: "r1" amount: 3 from: 0 to: 1 }
+              }
+              events {
+                time: 0
+                energy_loss { rover: "rx" amount: 1 }
+              }
+              events { time: 0 }
+            )pb"),
+            "events[0].facility_breakdown.facility = 'lab3': no such facility (facilities are: "
+            "lab1, lab2)\n"
+            "events[0].facility_breakdown.from = 5 < time = 10: an outage cannot begin before the "
+            "event that "
+            "announces it\n"
+            "events[1].facility_breakdown: from = 20, to = 20: must be from < to (the interval "
+            "[from, to))\n"
+            "events[2].capacity_loss.amount = 3: must be <= 2 (items; rover 'r1' has capacity 2)\n"
+            "events[3].energy_loss.rover = 'rx': no such rover (rovers are: r1)\n"
+            "events[4] has no kind: set one of activity_delay, duration_change, "
+            "facility_breakdown, capacity_loss, "
+            "energy_loss");
+}
+
+TEST(ValidateEventScriptTest, RandomCampaign) {
+  EXPECT_EQ(EventErrors(R"pb(
+              random_events {
+                activity_delay_rate: -1
+                facility_breakdown_rate: 0.5
+                energy_loss_rate: 0.1
+                max_energy_loss: 5
+              }
+            )pb"),
+            "random_events.activity_delay_rate = -1: must be >= 0 and finite\n"
+            "random_events.max_outage = 0 while facility_breakdown_rate = 0.5: must be >= 1 "
+            "(magnitudes are drawn "
+            "in [1, max_outage]); set it or make the rate 0");
+}
+
+}  // namespace
+}  // namespace roverloop::proto
