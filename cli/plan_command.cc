@@ -1,10 +1,12 @@
 #include "cli/plan_command.h"
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
 
+#include "cli/gantt_svg.h"
 #include "cli/robot_report.h"
 #include "core/robot_model.h"
 #include "core/solver.h"
@@ -48,6 +50,15 @@ int RunPlan(const PlanFlags& flags) {
   std::optional<core::ValidationReport> report;
   if (result.found) report = core::ValidateSchedule(robot->model, result.schedule);
   const bool valid = report && report->valid;
+  if (!flags.gantt.empty() && result.found) {
+    std::ofstream file(flags.gantt);
+    file << MakeGanttSvg(*problem, *robot, result.schedule, nullptr, scenario->name());
+    if (!file) {
+      std::cerr << "roverloop plan: cannot write '" << flags.gantt << "'\n";
+      return 1;
+    }
+    std::cerr << "gantt: " << flags.gantt << "\n";
+  }
 
   if (flags.json) {
     nlohmann::ordered_json out;
@@ -91,9 +102,16 @@ struct GenerateFlags {
   proto::GeneratorOptions options;
   std::string battery = "tight";
   std::string out;
+  bool max_operations_given = false;
 };
 
 int RunGenerate(GenerateFlags flags) {
+  // Fewer laboratories than the default operations per job: shorten the jobs, unless
+  // the user asked for that length.
+  if (!flags.max_operations_given && flags.options.max_operations > flags.options.facilities) {
+    flags.options.max_operations = std::max(1, flags.options.facilities);
+    flags.options.min_operations = std::min(flags.options.min_operations, flags.options.max_operations);
+  }
   flags.options.battery = flags.battery == "loose" ? proto::BatteryRegime::kLoose : proto::BatteryRegime::kTight;
   if (core::Status status = proto::ValidateGeneratorOptions(flags.options); !status.ok()) {
     std::cerr << "roverloop generate: " << status.message() << "\n";
@@ -126,6 +144,7 @@ void AddPlanCommands(CLI::App& app) {
   plan->add_option("--max-fail", flags->max_fail, "Stop after this many IFLAT iterations without improvement")
       ->check(CLI::PositiveNumber);
   plan->add_flag("--json", flags->json, "Print one JSON object: schedule, battery and the problem");
+  plan->add_option("--gantt", flags->gantt, "Also write the schedule as an SVG Gantt chart to this file");
   plan->callback([flags] { throw CLI::RuntimeError(RunPlan(*flags)); });
 
   auto gen = std::make_shared<GenerateFlags>();
@@ -140,7 +159,10 @@ void AddPlanCommands(CLI::App& app) {
   generate->add_option("--max-operations", gen->options.max_operations, "Most operations per job");
   generate->add_option("--seed", gen->options.seed, "Seed of the instance");
   generate->add_option("--out", gen->out, "Write to this file instead of standard output");
-  generate->callback([gen] { throw CLI::RuntimeError(RunGenerate(*gen)); });
+  generate->callback([gen, generate] {
+    gen->max_operations_given = generate->count("--max-operations") > 0;
+    throw CLI::RuntimeError(RunGenerate(*gen));
+  });
 }
 
 }  // namespace roverloop::cli
