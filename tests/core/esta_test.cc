@@ -1,0 +1,396 @@
+#include "core/esta.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/partial_order_schedule.h"
+#include "core/random.h"
+#include "core/validator.h"
+
+namespace roverloop::core {
+namespace {
+
+PartialOrderSchedule MakeSchedule(const Model& model) {
+  StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(model);
+  EXPECT_TRUE(made.ok()) << made.status().message();
+  return std::move(made).value();
+}
+
+// The activities a conflict is about: the owners of its options' points.
+std::set<ActivityId> ConflictActivities(const ResourceConflict& conflict) {
+  std::set<ActivityId> activities;
+  for (const Precedence& p : conflict.options) {
+    activities.insert(ActivityOf(p.from));
+    activities.insert(ActivityOf(p.to));
+  }
+  return activities;
+}
+
+std::set<std::set<ActivityId>> ConflictSets(const std::vector<ResourceConflict>& conflicts) {
+  std::set<std::set<ActivityId>> sets;
+  for (const ResourceConflict& c : conflicts) sets.insert(ConflictActivities(c));
+  return sets;
+}
+
+std::string Describe(const ValidationReport& report) {
+  std::string text;
+  for (const Violation& v : report.violations) text += v.message + "\n";
+  return text;
+}
+
+// A model with one cumulative resource "pool" of `capacity` and one activity per
+// entry of `demands`, each of `duration`, all free to start at 0.
+Model MakePoolModel(int64_t capacity, const std::vector<int64_t>& demands, Time duration) {
+  Model model;
+  model.name = "pool";
+  model.horizon = 100;
+  CumulativeResource pool;
+  pool.name = "pool";
+  pool.capacity = capacity;
+  for (size_t i = 0; i < demands.size(); ++i) {
+    const ActivityId a = model.AddActivity("a" + std::to_string(i), duration);
+    pool.uses.push_back({StartOf(a), EndOf(a), demands[i], ""});
+  }
+  model.cumulative_resources.push_back(pool);
+  return model;
+}
+
+// ---------------------------------------------------------------------------------
+// Unary resources.
+
+// A (3 units, released at 4) and B (5 units) on one machine, horizon 20. A then B
+// keeps ub(start B) - lb(end A) = 15 - 7 = 8; B then A keeps ub(start A) - lb(end B)
+// = 17 - 5 = 12, so ESTA posts end(B) <= start(A): B [0, 5), A [5, 8).
+TEST(EstaUnary, TwoActivitiesTakeTheOrderingWithMoreSlack) {
+  Model model;
+  model.horizon = 20;
+  const ActivityId a = model.AddActivity("A", 3);
+  const ActivityId b = model.AddActivity("B", 5);
+  model.AddPrecedence(kOrigin, StartOf(a), 4);
+  model.unary_resources.push_back({"m0", {a, b}, {}, {}, {}});
+  PartialOrderSchedule pos = MakeSchedule(model);
+
+  const std::vector<ResourceConflict> conflicts = CalcResourceConflicts(pos, McsSampling::kLinear);
+  ASSERT_EQ(conflicts.size(), 1u);
+  EXPECT_EQ(conflicts[0].resource, "m0");
+  EXPECT_EQ(conflicts[0].options.size(), 2u);
+
+  const EstaResult result = RunEsta(pos, EstaOptions(), nullptr);
+  ASSERT_TRUE(result.solved) << result.dead_end;
+  EXPECT_EQ(result.steps, 1);
+  ASSERT_EQ(pos.num_posted(), 1);
+  EXPECT_EQ(pos.posted(0).from, EndOf(b));
+  EXPECT_EQ(pos.posted(0).to, StartOf(a));
+  EXPECT_EQ(pos.posted(0).lag, 0);
+  const Schedule schedule = pos.EarliestSchedule();
+  EXPECT_EQ(schedule.start, (std::vector<Time>{5, 0}));
+  EXPECT_EQ(schedule.makespan, 8);
+  EXPECT_TRUE(ValidateSchedule(model, schedule).valid);
+  EXPECT_TRUE(CalcResourceConflicts(pos, McsSampling::kLinear).empty());
+}
+
+// Activities that already follow each other in the earliest-start schedule do not
+// conflict, with or without a gap.
+TEST(EstaUnary, SequencedActivitiesDoNotConflict) {
+  Model model;
+  model.horizon = 30;
+  const ActivityId a = model.AddActivity("A", 3);
+  const ActivityId b = model.AddActivity("B", 5);
+  const ActivityId c = model.AddActivity("C", 2);
+  model.AddPrecedence(EndOf(a), StartOf(b), 0);
+  model.AddPrecedence(EndOf(b), StartOf(c), 4);
+  model.unary_resources.push_back({"m0", {c, a, b}, {}, {}, {}});
+  PartialOrderSchedule pos = MakeSchedule(model);
+  EXPECT_TRUE(CalcResourceConflicts(pos, McsSampling::kLinear).empty());
+  const EstaResult result = RunEsta(pos, EstaOptions(), nullptr);
+  EXPECT_TRUE(result.solved);
+  EXPECT_EQ(result.steps, 0);
+  EXPECT_EQ(pos.num_posted(), 0);
+}
+
+// A (class 0) and B (class 1), 3 units each, setup(0, 1) = 4, setup(1, 0) = 1,
+// horizon 30. A then B keeps 27 - 3 - 4 = 20, B then A keeps 27 - 3 - 1 = 23: ESTA
+// posts start(A) >= end(B) + 1, so B [0, 3) and A [4, 7).
+TEST(EstaUnary, SetupIsTheLagOfTheChosenPrecedence) {
+  Model model;
+  model.horizon = 30;
+  const ActivityId a = model.AddActivity("A", 3);
+  const ActivityId b = model.AddActivity("B", 3);
+  model.unary_resources.push_back({"m0", {a, b}, {0, 1}, {{0, 4}, {1, 0}}, {}});
+  PartialOrderSchedule pos = MakeSchedule(model);
+
+  const std::vector<ResourceConflict> conflicts = CalcResourceConflicts(pos, McsSampling::kLinear);
+  ASSERT_EQ(conflicts.size(), 1u);
+  std::vector<Time> lags;
+  for (const Precedence& p : conflicts[0].options) lags.push_back(p.lag);
+  std::sort(lags.begin(), lags.end());
+  EXPECT_EQ(lags, (std::vector<Time>{1, 4}));
+
+  const EstaResult result = RunEsta(pos, EstaOptions(), nullptr);
+  ASSERT_TRUE(result.solved) << result.dead_end;
+  ASSERT_EQ(pos.num_posted(), 1);
+  EXPECT_EQ(pos.posted(0).from, EndOf(b));
+  EXPECT_EQ(pos.posted(0).to, StartOf(a));
+  EXPECT_EQ(pos.posted(0).lag, 1);
+  const Schedule schedule = pos.EarliestSchedule();
+  EXPECT_EQ(schedule.start, (std::vector<Time>{4, 0}));
+  EXPECT_EQ(schedule.makespan, 7);
+  EXPECT_TRUE(ValidateSchedule(model, schedule).valid);
+}
+
+// Activities that do not overlap but are closer than their setup conflict: A [0, 3)
+// and B [4, 6) with setup(A, B) = 2 (and setup(B, A) = 2).
+TEST(EstaUnary, GapShorterThanTheSetupIsAConflict) {
+  Model model;
+  model.horizon = 30;
+  const ActivityId a = model.AddActivity("A", 3);
+  const ActivityId b = model.AddActivity("B", 2);
+  model.AddPrecedence(kOrigin, StartOf(b), 4);
+  model.unary_resources.push_back({"m0", {a, b}, {0, 1}, {{0, 2}, {2, 0}}, {}});
+  PartialOrderSchedule pos = MakeSchedule(model);
+  ASSERT_EQ(CalcResourceConflicts(pos, McsSampling::kLinear).size(), 1u);
+  const EstaResult result = RunEsta(pos, EstaOptions(), nullptr);
+  ASSERT_TRUE(result.solved) << result.dead_end;
+  const Schedule schedule = pos.EarliestSchedule();
+  EXPECT_EQ(schedule.start, (std::vector<Time>{0, 5}));
+  EXPECT_TRUE(ValidateSchedule(model, schedule).valid);
+}
+
+// Two activities of 5 units whose starts are at most 2 apart cannot share a machine:
+// both orderings close a negative cycle, and the pass says which resource.
+TEST(EstaUnary, MaximalLagsMakeADeadEnd) {
+  Model model;
+  model.name = "tight";
+  const ActivityId a = model.AddActivity("A", 5);
+  const ActivityId b = model.AddActivity("B", 5);
+  model.AddConstraint(StartOf(a), StartOf(b), -2, 2);
+  model.unary_resources.push_back({"m0", {a, b}, {}, {}, {}});
+  PartialOrderSchedule pos = MakeSchedule(model);
+  const EstaResult result = RunEsta(pos, EstaOptions(), nullptr);
+  EXPECT_FALSE(result.solved);
+  EXPECT_EQ(result.steps, 0);
+  EXPECT_NE(result.dead_end.find("'m0'"), std::string::npos) << result.dead_end;
+  EXPECT_EQ(pos.num_posted(), 0);
+}
+
+// ---------------------------------------------------------------------------------
+// Cumulative resources.
+
+// Capacity 2, three overlapping uses of 1: the peak {a0, a1, a2} is the one MCS (every
+// pair fits), with its six orderings as options. One precedence levels it.
+TEST(EstaCumulative, ThreeUnitUsesOnCapacityTwo) {
+  const Model model = MakePoolModel(2, {1, 1, 1}, 4);
+  PartialOrderSchedule pos = MakeSchedule(model);
+
+  const std::vector<ResourceConflict> conflicts = CalcResourceConflicts(pos, McsSampling::kLinear);
+  ASSERT_EQ(conflicts.size(), 1u);
+  EXPECT_EQ(conflicts[0].resource, "pool");
+  EXPECT_EQ(conflicts[0].options.size(), 6u);
+  EXPECT_EQ(ConflictActivities(conflicts[0]), (std::set<ActivityId>{0, 1, 2}));
+  for (const Precedence& p : conflicts[0].options) {
+    EXPECT_FALSE(IsStart(p.from));
+    EXPECT_TRUE(IsStart(p.to));
+    EXPECT_EQ(p.lag, 0);
+  }
+
+  const EstaResult result = RunEsta(pos, EstaOptions(), nullptr);
+  ASSERT_TRUE(result.solved) << result.dead_end;
+  EXPECT_EQ(result.steps, 1);
+  const Schedule schedule = pos.EarliestSchedule();
+  EXPECT_EQ(schedule.makespan, 8);
+  const ValidationReport report = ValidateSchedule(model, schedule);
+  EXPECT_TRUE(report.valid) << Describe(report);
+}
+
+// Capacity 2, demands 2 + 1 + 1: {a0, a1} and {a0, a2} are the MCSs ({a1, a2} fits).
+// Linear sampling takes the first over-committing prefix from each start index, so it
+// sees {a0, a1} only; quadratic sampling also sees {a0, a2}. Levelling puts a0 apart
+// from both, and a1, a2 side by side: makespan 8.
+TEST(EstaCumulative, DemandTwoOneOneOnCapacityTwo) {
+  const Model model = MakePoolModel(2, {2, 1, 1}, 4);
+  PartialOrderSchedule pos = MakeSchedule(model);
+  EXPECT_EQ(ConflictSets(CalcResourceConflicts(pos, McsSampling::kLinear)),
+            (std::set<std::set<ActivityId>>{{0, 1}}));
+  EXPECT_EQ(ConflictSets(CalcResourceConflicts(pos, McsSampling::kQuadratic)),
+            (std::set<std::set<ActivityId>>{{0, 1}, {0, 2}}));
+
+  for (McsSampling sampling : {McsSampling::kLinear, McsSampling::kQuadratic}) {
+    PartialOrderSchedule levelled = MakeSchedule(model);
+    EstaOptions options;
+    options.sampling = sampling;
+    const EstaResult result = RunEsta(levelled, options, nullptr);
+    ASSERT_TRUE(result.solved) << result.dead_end;
+    EXPECT_EQ(result.steps, 2);
+    const Schedule schedule = levelled.EarliestSchedule();
+    EXPECT_EQ(schedule.makespan, 8);
+    EXPECT_EQ(schedule.start[1], schedule.start[2]);
+    const ValidationReport report = ValidateSchedule(model, schedule);
+    EXPECT_TRUE(report.valid) << Describe(report);
+  }
+}
+
+// Capacity 2, four overlapping uses of 1: linear sampling finds {0, 1, 2} and
+// {1, 2, 3}; quadratic adds {0, 2, 3}.
+TEST(EstaCumulative, QuadraticSamplingFindsMore) {
+  const Model model = MakePoolModel(2, {1, 1, 1, 1}, 3);
+  PartialOrderSchedule pos = MakeSchedule(model);
+  const auto linear = ConflictSets(CalcResourceConflicts(pos, McsSampling::kLinear));
+  const auto quadratic = ConflictSets(CalcResourceConflicts(pos, McsSampling::kQuadratic));
+  EXPECT_EQ(linear, (std::set<std::set<ActivityId>>{{0, 1, 2}, {1, 2, 3}}));
+  EXPECT_EQ(quadratic, (std::set<std::set<ActivityId>>{{0, 1, 2}, {0, 2, 3}, {1, 2, 3}}));
+}
+
+// Uses that end exactly when another starts do not overlap ([s, e) intervals), and a
+// use of zero length holds nothing.
+TEST(EstaCumulative, TouchingAndEmptyUsesDoNotConflict) {
+  Model model;
+  model.horizon = 50;
+  CumulativeResource pool{"pool", 1, {}};
+  const ActivityId a = model.AddActivity("A", 4);
+  const ActivityId b = model.AddActivity("B", 4);
+  const ActivityId c = model.AddActivity("C", 0);
+  model.AddPrecedence(EndOf(a), StartOf(b), 0);
+  model.AddPrecedence(kOrigin, StartOf(c), 2);
+  for (ActivityId x : {a, b, c}) pool.uses.push_back({StartOf(x), EndOf(x), 1, ""});
+  model.cumulative_resources.push_back(pool);
+  PartialOrderSchedule pos = MakeSchedule(model);
+  EXPECT_TRUE(CalcResourceConflicts(pos, McsSampling::kQuadratic).empty());
+}
+
+// ---------------------------------------------------------------------------------
+// Properties over random cumulative profiles.
+
+// A random set of activities with random releases on one or two cumulative resources.
+Model MakeRandomProfile(uint64_t seed) {
+  Prng prng(Prng::DeriveSeed(seed, 7));
+  Model model;
+  model.name = "profile" + std::to_string(seed);
+  const int n = static_cast<int>(prng.UniformInt(3, 9));
+  for (int i = 0; i < n; ++i) {
+    const ActivityId a = model.AddActivity("a" + std::to_string(i), prng.UniformInt(1, 6));
+    model.AddPrecedence(kOrigin, StartOf(a), prng.UniformInt(0, 5));
+  }
+  const int resources = static_cast<int>(prng.UniformInt(1, 2));
+  for (int r = 0; r < resources; ++r) {
+    CumulativeResource resource;
+    resource.name = "r" + std::to_string(r);
+    resource.capacity = prng.UniformInt(1, 5);
+    for (ActivityId a = 0; a < n; ++a) {
+      if (prng.Bernoulli(0.2)) continue;
+      resource.uses.push_back({StartOf(a), EndOf(a), prng.UniformInt(1, resource.capacity), ""});
+    }
+    model.cumulative_resources.push_back(resource);
+  }
+  return model;
+}
+
+// The demand `conflict`'s activities put on `resource` (each activity uses it once).
+int64_t Demand(const CumulativeResource& resource, const std::set<ActivityId>& activities) {
+  int64_t demand = 0;
+  for (const ResourceUse& use : resource.uses) {
+    if (activities.count(ActivityOf(use.from))) demand += use.amount;
+  }
+  return demand;
+}
+
+// Every sampled conflict is a Minimal Critical Set: its activities overlap in the
+// earliest-start schedule, over-commit the resource, and no proper subset does
+// (dropping any one activity fits). Quadratic sampling finds every MCS linear does.
+TEST(EstaProperty, SampledConflictsAreMinimalCriticalSets) {
+  int conflicts_seen = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    const Model model = MakeRandomProfile(seed);
+    PartialOrderSchedule pos = MakeSchedule(model);
+    const std::vector<ResourceConflict> linear = CalcResourceConflicts(pos, McsSampling::kLinear);
+    const std::vector<ResourceConflict> quadratic =
+        CalcResourceConflicts(pos, McsSampling::kQuadratic);
+    for (const std::vector<ResourceConflict>* set : {&linear, &quadratic}) {
+      for (const ResourceConflict& conflict : *set) {
+        ++conflicts_seen;
+        const auto it = std::find_if(model.cumulative_resources.begin(),
+                                     model.cumulative_resources.end(),
+                                     [&](const CumulativeResource& r) { return r.name == conflict.resource; });
+        ASSERT_NE(it, model.cumulative_resources.end()) << "seed " << seed;
+        const std::set<ActivityId> activities = ConflictActivities(conflict);
+        ASSERT_GE(activities.size(), 2u);
+        EXPECT_EQ(conflict.options.size(), activities.size() * (activities.size() - 1));
+        Time latest_start = 0;
+        Time earliest_end = kNoBound;
+        for (ActivityId a : activities) {
+          latest_start = std::max(latest_start, pos.lb(StartOf(a)));
+          earliest_end = std::min(earliest_end, pos.lb(EndOf(a)));
+        }
+        EXPECT_LT(latest_start, earliest_end) << "seed " << seed << ": the set does not overlap";
+        EXPECT_GT(Demand(*it, activities), it->capacity) << "seed " << seed;
+        for (ActivityId drop : activities) {
+          std::set<ActivityId> rest = activities;
+          rest.erase(drop);
+          EXPECT_LE(Demand(*it, rest), it->capacity) << "seed " << seed << ": not minimal";
+        }
+      }
+    }
+    const auto linear_sets = ConflictSets(linear);
+    const auto quadratic_sets = ConflictSets(quadratic);
+    EXPECT_TRUE(std::includes(quadratic_sets.begin(), quadratic_sets.end(), linear_sets.begin(),
+                              linear_sets.end()))
+        << "seed " << seed;
+    // A profile over capacity somewhere has a conflict, with either sampling.
+    EXPECT_EQ(linear.empty(), quadratic.empty()) << "seed " << seed;
+  }
+  EXPECT_GT(conflicts_seen, 300);
+}
+
+// ESTA with either sampling levels every random profile (releases only, so no dead
+// end is possible), and the result passes the validator with no conflict left.
+TEST(EstaProperty, LevelsRandomProfiles) {
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    const Model model = MakeRandomProfile(seed);
+    for (McsSampling sampling : {McsSampling::kLinear, McsSampling::kQuadratic}) {
+      PartialOrderSchedule pos = MakeSchedule(model);
+      EstaOptions options;
+      options.sampling = sampling;
+      const EstaResult result = RunEsta(pos, options, nullptr);
+      ASSERT_TRUE(result.solved) << "seed " << seed << ": " << result.dead_end;
+      EXPECT_EQ(result.steps, pos.num_posted());
+      EXPECT_TRUE(CalcResourceConflicts(pos, sampling).empty()) << "seed " << seed;
+      const ValidationReport report = ValidateSchedule(model, pos.EarliestSchedule());
+      EXPECT_TRUE(report.valid) << "seed " << seed << "\n" << Describe(report);
+    }
+  }
+}
+
+// The randomized pass is a function of its generator's seed.
+TEST(EstaProperty, RandomizedPassIsDeterministic) {
+  for (uint64_t seed = 1; seed <= 50; ++seed) {
+    const Model model = MakeRandomProfile(seed);
+    EstaOptions options;
+    options.randomization = 0.5;
+    PartialOrderSchedule first = MakeSchedule(model);
+    PartialOrderSchedule second = MakeSchedule(model);
+    Prng prng1(seed);
+    Prng prng2(seed);
+    ASSERT_TRUE(RunEsta(first, options, &prng1).solved);
+    ASSERT_TRUE(RunEsta(second, options, &prng2).solved);
+    EXPECT_EQ(first.EarliestSchedule().start, second.EarliestSchedule().start) << "seed " << seed;
+    EXPECT_TRUE(ValidateSchedule(model, first.EarliestSchedule()).valid) << "seed " << seed;
+  }
+}
+
+// The step limit stops a pass and says so.
+TEST(EstaLimits, StepLimitStopsThePass) {
+  const Model model = MakePoolModel(1, {1, 1, 1, 1}, 2);
+  PartialOrderSchedule pos = MakeSchedule(model);
+  EstaOptions options;
+  options.max_steps = 1;
+  const EstaResult result = RunEsta(pos, options, nullptr);
+  EXPECT_FALSE(result.solved);
+  EXPECT_EQ(result.steps, 1);
+  EXPECT_EQ(result.dead_end, "the step limit of one pass was reached");
+}
+
+}  // namespace
+}  // namespace roverloop::core
