@@ -374,11 +374,13 @@ EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, P
     // feasible ordering is taken back, and the next one tried.
     const bool check_capacity = lookahead && IsUnary(model, conflicts.resource[chosen]);
     bool posted = false;
+    bool capacity_dead_end = false;
     for (const auto& [negative_slack, o] : ranked) {
       if (!schedule.Post(conflicts.options[o])) continue;
       if (check_capacity && CumulativeDeadEnd(schedule, options.sampling, scratch, probe)) {
         const int last = schedule.num_posted() - 1;
         schedule.Retract(std::span<const int>(&last, 1));
+        capacity_dead_end = true;
         continue;
       }
       posted = true;
@@ -387,7 +389,10 @@ EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, P
     if (!posted) {
       result.dead_end = "every precedence that would resolve a conflict on '" +
                         ResourceName(model, conflicts.resource[chosen]) +
-                        "' makes the temporal network inconsistent or the capacity infeasible";
+                        (capacity_dead_end
+                             ? "' makes the temporal network inconsistent or leaves a capacity "
+                               "conflict that no ordering resolves"
+                             : "' makes the temporal network inconsistent");
       return result;
     }
     ++result.steps;

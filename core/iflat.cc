@@ -17,21 +17,49 @@ double SecondsSince(Clock::time_point start) {
 
 }  // namespace
 
+// Tails are longest paths of minimum lags from each point to the end of the schedule
+// (every activity's end reaches it with length 0), by Bellman-Ford: a consistent
+// network has no positive cycle of minimum lags. A tail read off the latest times
+// (horizon - ub) would be wrong: a deadline lowers ub without any work after it.
 Time CalcMakespanLowerBound(const PartialOrderSchedule& pos) {
   const Model& model = pos.model();
   Time bound = pos.CalcMakespan();
-  const Time horizon = pos.network().horizon();
+  const int n = model.num_points();
+  std::vector<Time> tail(static_cast<size_t>(n), std::numeric_limits<Time>::min() / 4);
+  for (ActivityId a = 0; a < static_cast<ActivityId>(model.activities.size()); ++a) tail[EndOf(a)] = 0;
+  struct Lag {
+    PointId from;
+    PointId to;
+    Time lo;
+  };
+  std::vector<Lag> lags;
+  for (ActivityId a = 0; a < static_cast<ActivityId>(model.activities.size()); ++a) {
+    lags.push_back({StartOf(a), EndOf(a), model.activities[a].duration});
+  }
+  for (const TemporalConstraint& c : model.constraints) {
+    if (c.lo > -kNoBound && c.from != kOrigin && c.to != kOrigin) lags.push_back({c.from, c.to, c.lo});
+  }
+  for (int round = 0; round < n; ++round) {
+    bool changed = false;
+    for (const Lag& lag : lags) {
+      if (tail[lag.to] + lag.lo > tail[lag.from]) {
+        tail[lag.from] = tail[lag.to] + lag.lo;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
   for (const UnaryResource& r : model.unary_resources) {
     if (r.activities.empty()) continue;
     Time head = std::numeric_limits<Time>::max();
-    Time tail = std::numeric_limits<Time>::max();
+    Time least_tail = std::numeric_limits<Time>::max();
     Time work = 0;
     for (ActivityId a : r.activities) {
       head = std::min(head, pos.lb(StartOf(a)));
-      tail = std::min(tail, horizon - pos.ub(EndOf(a)));
+      least_tail = std::min(least_tail, tail[EndOf(a)]);
       work += model.activities[a].duration;
     }
-    bound = std::max(bound, head + work + tail);
+    bound = std::max(bound, head + work + least_tail);
   }
   return bound;
 }
@@ -53,7 +81,7 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
 
   // First solution: the deterministic ESTA, then randomized restarts if it dead-ends.
   PartialOrderSchedule current = empty;
-  EstaResult pass = RunEsta(current, options.esta, nullptr);
+  EstaResult pass = RunEsta(current, options.esta, &prng);
   EstaOptions restart = options.esta;
   restart.randomization = std::max(restart.randomization, 0.1);
   for (int64_t attempt = 0; !pass.solved && attempt < options.initial_attempts; ++attempt) {
@@ -98,7 +126,7 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
       }
       current.Retract(retract);
     }
-    pass = RunEsta(current, options.esta, nullptr);
+    pass = RunEsta(current, options.esta, &prng);
     if (!pass.solved) {
       current = accepted;
       ++fails;

@@ -350,10 +350,6 @@ TEST(IflatSolve, LowerBoundOfAMachine) {
 // horizon - ub(end) is then no tail, and the bound must not count it. A and B (5 each)
 // on m0, both to end by 20, horizon 100: the optimum is 10.
 TEST(IflatSolve, DeadlinesDoNotInflateTheLowerBound) {
-  GTEST_SKIP() << "known bug: CalcMakespanLowerBound takes horizon - ub(end a) as a tail, "
-                  "which a deadline from the origin inflates (here 0 + 10 + 80 = 90 for an "
-                  "optimum of 10); SolveIflat then reports lower_bound 90 > makespan 10, runs "
-                  "0 iterations and says \"optimal: the makespan meets the lower bound\"";
   Model model;
   model.horizon = 100;
   const ActivityId a = model.AddActivity("A", 5);
@@ -393,18 +389,14 @@ TEST(IflatSolve, DeadEndIsReported) {
   const SolveResult result = SolveIflat(model, FastOptions(1));
   EXPECT_FALSE(result.found);
   EXPECT_EQ(result.message,
-            "no schedule found: every ordering of a conflict on 'm0' makes the temporal "
+            "no schedule found: every precedence that would resolve a conflict on 'm0' makes "
+            "the temporal "
             "network inconsistent");
 }
 
-// IflatOptions::esta may ask for a randomized ESTA (EstaOptions::randomization > 0),
-// but SolveIflat passes a null generator to RunEsta for its first pass and for every
-// flattening, so RunEsta's ROVERLOOP_CHECK(randomization <= 0 || prng != nullptr)
-// aborts the process.
+// IflatOptions::esta may ask for a randomized ESTA (EstaOptions::randomization > 0):
+// SolveIflat hands its own generator to every pass.
 TEST(IflatSolve, RandomizedFlatteningIsAllowed) {
-  GTEST_SKIP() << "known bug: SolveIflat with options.esta.randomization > 0 aborts in "
-                  "RunEsta (iflat.cc passes prng = nullptr to the first pass and to each "
-                  "flattening)";
   const Model model = MakeJobShopModel(MakeRandomJobShop(1, false));
   IflatOptions options = FastOptions(1);
   options.esta.randomization = 0.1;
