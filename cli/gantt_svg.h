@@ -1,0 +1,28 @@
+#pragma once
+/// A robot schedule as an SVG Gantt chart, readable at a glance. Per rover: its arm
+/// (loads and unloads as bars in the job's colour, the trips between them as thin grey
+/// bars, so waits show as gaps), the items it carries (a step curve against its
+/// capacity C) and its battery (the exact level: linear charge at charge_rate, flat at
+/// the ceiling, a drop at each consumption; floor and ceiling as lines). Then one row
+/// per facility with its processes. A time axis with ticks, one colour per job and a
+/// legend. Shared by `roverloop plan --gantt` and the execution report.
+
+#include <string>
+
+#include "core/model.h"
+#include "core/robot_model.h"
+
+namespace roverloop::cli {
+
+/// The SVG document of `planned` (a schedule of `robot`, compiled from `problem`).
+/// With `executed`, each row shows the planned bars and curves faded (hollow bars,
+/// dashed curves) and the executed ones solid on top. An executed activity with a
+/// negative start has not run: its bar is not drawn, its leg holds nothing in the load
+/// curve, and the executed battery curve is drawn only when every activity has run.
+/// `title` heads the chart (the problem's name when empty). Precondition: both
+/// schedules have one start per activity of robot.model.
+std::string MakeGanttSvg(const core::RobotProblem& problem, const core::RobotModel& robot,
+                         const core::Schedule& planned, const core::Schedule* executed = nullptr,
+                         const std::string& title = "");
+
+}  // namespace roverloop::cli
