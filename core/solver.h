@@ -24,7 +24,7 @@ struct SolverOptions {
   bool local_search = true;
   /// The tabu search's deterministic limits.
   int64_t local_search_max_iterations = int64_t{1} << 40;
-  int64_t local_search_max_stall = 200000;
+  int64_t local_search_max_stall = 1000000;
 };
 
 /// Solves `model` for minimum makespan. SolveResult::iterations counts IFLAT
