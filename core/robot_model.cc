@@ -1,6 +1,7 @@
 #include "core/robot_model.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace roverloop::core {
 
@@ -143,6 +144,147 @@ StatusOr<RobotModel> CompileRobotProblem(const RobotProblem& problem,
   const Time recharge = slowest_charge > 0 ? (all_energy + slowest_charge - 1) / slowest_charge : 0;
   model.horizon = std::max<Time>(1, work + (arm_activities + 1) * longest_trip + recharge);
   return out;
+}
+
+namespace {
+
+using Matrix = std::vector<std::vector<int64_t>>;
+
+// All-pairs shortest paths (Floyd-Warshall): a walk's cost along `m` is never below
+// the cost along the closure, and the closure satisfies the triangle inequality.
+Matrix CalcShortestPaths(Matrix m) {
+  const size_t n = m.size();
+  for (size_t k = 0; k < n; ++k) {
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t j = 0; j < n; ++j) m[i][j] = std::min(m[i][j], m[i][k] + m[k][j]);
+    }
+  }
+  return m;
+}
+
+// A lower bound on the cost, under `closure` (triangle inequality), of any walk that
+// starts at `start` and visits every site of `sites`. Two bounds, the larger kept:
+//  - shortcutting the walk to first visits gives a Hamiltonian path over
+//    {start} + sites that costs no more (triangle inequality); that path is a spanning
+//    tree, so it costs at least a minimum spanning tree under the symmetric weights
+//    min(c(x, y), c(y, x));
+//  - every site other than `start` is entered at least once, each time by a distinct
+//    step from another node, so the walk costs at least the sum over those sites of
+//    their cheapest entry from another node of {start} + sites.
+// (A nearest-neighbour tour is an upper bound, not a lower one, so it is not used.)
+int64_t CalcLeastWalk(const Matrix& closure, int start, std::vector<int> sites) {
+  sites.push_back(start);
+  std::sort(sites.begin(), sites.end());
+  sites.erase(std::unique(sites.begin(), sites.end()), sites.end());
+  const size_t n = sites.size();
+  if (n <= 1) return 0;
+  auto cost = [&](size_t a, size_t b) {
+    return closure[static_cast<size_t>(sites[a])][static_cast<size_t>(sites[b])];
+  };
+  constexpr int64_t kInfinity = std::numeric_limits<int64_t>::max();
+  // Prim's algorithm, O(n^2).
+  std::vector<int64_t> link(n, kInfinity);
+  std::vector<bool> in_tree(n, false);
+  link[0] = 0;
+  int64_t tree = 0;
+  for (size_t step = 0; step < n; ++step) {
+    size_t next = n;
+    for (size_t v = 0; v < n; ++v) {
+      if (!in_tree[v] && (next == n || link[v] < link[next])) next = v;
+    }
+    in_tree[next] = true;
+    tree += link[next];
+    for (size_t v = 0; v < n; ++v) {
+      if (!in_tree[v]) link[v] = std::min(link[v], std::min(cost(next, v), cost(v, next)));
+    }
+  }
+  int64_t entries = 0;
+  for (size_t v = 0; v < n; ++v) {
+    if (sites[v] == start) continue;
+    int64_t cheapest = kInfinity;
+    for (size_t u = 0; u < n; ++u) {
+      if (u != v) cheapest = std::min(cheapest, cost(u, v));
+    }
+    entries += cheapest;
+  }
+  return std::max(tree, entries);
+}
+
+}  // namespace
+
+Time CalcRobotLowerBound(const RobotProblem& problem, const RobotModel& robot) {
+  const Model& model = robot.model;
+  const size_t num_rovers = problem.rovers.size();
+  std::vector<Matrix> travel(num_rovers), energy(num_rovers);
+  for (size_t r = 0; r < num_rovers; ++r) {
+    travel[r] = CalcShortestPaths(problem.travel[r]);
+    energy[r] = CalcShortestPaths(problem.transport_energy[r]);
+  }
+  // Per rover: arm work, arm sites, fixed energy; per facility: work, least head, least tail.
+  std::vector<Time> arm_work(num_rovers, 0);
+  std::vector<std::vector<int>> arm_sites(num_rovers);
+  std::vector<int64_t> fixed_energy(num_rovers, 0);
+  std::vector<bool> has_jobs(num_rovers, false);
+  constexpr Time kInfinity = std::numeric_limits<Time>::max();
+  const size_t num_facilities = problem.facilities.size();
+  std::vector<Time> facility_work(num_facilities, 0);
+  std::vector<Time> least_head(num_facilities, kInfinity), least_tail(num_facilities, kInfinity);
+
+  Time bound = 0;
+  for (size_t j = 0; j < robot.job_activities.size(); ++j) {
+    const std::vector<ActivityId>& chain = robot.job_activities[j];
+    const size_t r = static_cast<size_t>(robot.activities[static_cast<size_t>(chain.front())].rover);
+    const RoverSpec& rover = problem.rovers[r];
+    has_jobs[r] = true;
+    // The chain's time before each activity (its head) and its total length; trips
+    // are taken between consecutive arm activities of the chain.
+    std::vector<Time> head(chain.size());
+    Time t = travel[r][static_cast<size_t>(rover.depot)]
+                   [static_cast<size_t>(robot.activities[static_cast<size_t>(chain.front())].site)];
+    int last_site = -1;
+    for (size_t k = 0; k < chain.size(); ++k) {
+      const RobotActivity& info = robot.activities[static_cast<size_t>(chain[k])];
+      if (info.kind != RobotActivityKind::kProcess) {
+        if (last_site >= 0) t += travel[r][static_cast<size_t>(last_site)][static_cast<size_t>(info.site)];
+        last_site = info.site;
+        arm_work[r] += model.activities[static_cast<size_t>(chain[k])].duration;
+        arm_sites[r].push_back(info.site);
+        fixed_energy[r] += info.kind == RobotActivityKind::kLoad ? rover.energy_per_load : rover.energy_per_unload;
+      }
+      head[k] = t;
+      t += model.activities[static_cast<size_t>(chain[k])].duration;
+    }
+    bound = std::max(bound, t);  // (a)
+    for (size_t k = 0; k < chain.size(); ++k) {
+      const RobotActivity& info = robot.activities[static_cast<size_t>(chain[k])];
+      if (info.kind != RobotActivityKind::kProcess) continue;
+      const size_t f = static_cast<size_t>(info.facility);
+      const Time duration = model.activities[static_cast<size_t>(chain[k])].duration;
+      facility_work[f] += duration;
+      least_head[f] = std::min(least_head[f], head[k]);
+      least_tail[f] = std::min(least_tail[f], t - head[k] - duration);
+    }
+  }
+  for (size_t f = 0; f < num_facilities; ++f) {
+    if (facility_work[f] > 0 || least_head[f] != kInfinity) {
+      bound = std::max(bound, least_head[f] + facility_work[f] + least_tail[f]);  // (c)
+    }
+  }
+  for (size_t r = 0; r < num_rovers; ++r) {
+    if (!has_jobs[r]) continue;
+    const RoverSpec& rover = problem.rovers[r];
+    bound = std::max(bound, arm_work[r] + CalcLeastWalk(travel[r], rover.depot, arm_sites[r]));  // (b)
+    // (d): at the last consumption t_last, floor <= initial + rate * t_last - consumed,
+    // since the ceiling only loses energy; the last arm activity (an unload) starts at
+    // or after t_last.
+    const int64_t consumed = fixed_energy[r] + CalcLeastWalk(energy[r], rover.depot, arm_sites[r]);
+    const int64_t missing = consumed - (rover.initial_level - rover.floor());
+    if (missing > 0 && rover.charge_rate > 0) {
+      const Time wait = (missing + rover.charge_rate - 1) / rover.charge_rate;
+      bound = std::max(bound, wait + rover.unload_duration);
+    }
+  }
+  return bound;
 }
 
 }  // namespace roverloop::core

@@ -58,4 +58,19 @@ struct RobotModel {
 StatusOr<RobotModel> CompileRobotProblem(const RobotProblem& problem,
                                          const std::vector<int>& job_rover = {});
 
+/// A lower bound on the makespan of `robot` (compiled from `problem`), the largest of:
+///  (a) per job, its chain: the trip from its rover's depot to the origin, then every
+///      load, unload, processing time and trip in order;
+///  (b) per rover, its arm's total load and unload time plus the least travel of any
+///      walk from its depot through the sites of its arm activities;
+///  (c) per facility, the least head (time to bring any of its items there) plus its
+///      total processing plus the least tail (time to take any item on and finish);
+///  (d) per rover, energy: what it must at least consume (loads, unloads and the least
+///      transport energy of any such walk) beyond `initial - floor` can only come from
+///      charging, at `charge_rate`, before its last consumption; one unload follows.
+/// Travel and energy matrices are first closed under shortest paths, so the bound
+/// holds even for matrices without the triangle inequality. 0 for a problem without
+/// jobs. Precondition: `robot` is CompileRobotProblem(problem, ...).
+Time CalcRobotLowerBound(const RobotProblem& problem, const RobotModel& robot);
+
 }  // namespace roverloop::core

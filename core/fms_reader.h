@@ -1,0 +1,33 @@
+#pragma once
+/// Reader of the Bilge & Ulusoy FMS data (shared/benchmarks/fjspt_bilge_ulusoy, README
+/// section 3): a job set and a layout make one robot problem. Bilge & Ulusoy (1995),
+/// "A time window approach to simultaneous scheduling of machines and material handling
+/// system in an FMS", Operations Research 43(6).
+///
+/// Job set: `n_jobs n_machines n_agvs`, then per job `n_ops` and per operation `k`
+/// followed by k pairs `machine time` (machines 1-based), one job per line.
+/// Layout: `n`, then the n x n travel times, node 0 the load/unload (L/U) station and
+/// nodes 1..n-1 the machines; the matrix may be asymmetric.
+
+#include <string>
+
+#include "core/robot_problem.h"
+#include "core/status.h"
+
+namespace roverloop::core {
+
+/// Reads a job set and a layout into a RobotProblem:
+///  - sites `LU` (node 0) and `M1..Mm` at dummy positions (x = node, y = 0), facility
+///    `Mi` at site `Mi`;
+///  - job `J<n>` from `LU` through the first listed machine of each operation (with its
+///    time; the other alternatives of the flexible version are ignored) back to `LU`.
+///    A job may visit a machine twice in a row (job set 4 does): the model allows it;
+///  - travel[0] is the layout's matrix as given (it must satisfy the triangle
+///    inequality, which the published layouts do);
+///  - one rover `agv` of capacity 1 at `LU`, load and unload durations 0, every energy 0
+///    and an ample battery (the n_agvs of the file is ignored).
+/// Errors name the file and line and say what was expected, e.g.
+/// "Jobset01.txt:3: job 2, operation 1: machine 7 is not in 1..4".
+StatusOr<RobotProblem> ReadBilgeUlusoy(const std::string& jobset_path, const std::string& layout_path);
+
+}  // namespace roverloop::core

@@ -1,0 +1,110 @@
+#include "core/fms_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/robot_model.h"
+
+namespace roverloop::core {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kFmsDir = fs::path(ROVERLOOP_BENCHMARKS_DIR) / "fjspt_bilge_ulusoy";
+
+// Writes `text` to a file named `name` in the test's temporary folder.
+std::string WriteFile(const std::string& name, const std::string& text) {
+  const fs::path path = fs::path(testing::TempDir()) / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+constexpr char kLayout[] = "5\n0 6 8 10 12\n12 0 6 8 10\n10 6 0 6 8\n8 8 6 0 6\n6 10 8 6 0\n";
+
+TEST(FmsReader, Jobset01Layout1) {
+  if (!fs::exists(kFmsDir)) GTEST_SKIP() << kFmsDir << " is not there";
+  StatusOr<RobotProblem> problem =
+      ReadBilgeUlusoy((kFmsDir / "Jobset01.txt").string(), (kFmsDir / "Layout1.txt").string());
+  ASSERT_TRUE(problem.ok()) << problem.status().message();
+  EXPECT_EQ(problem->name, "Jobset01+Layout1");
+  ASSERT_EQ(problem->jobs.size(), 5u);
+  ASSERT_EQ(problem->facilities.size(), 4u);
+  // README: J1 = M1(8) M2(16) M4(12), the first alternative of each operation.
+  const RobotJob& j1 = problem->jobs[0];
+  ASSERT_EQ(j1.operations.size(), 3u);
+  EXPECT_EQ(j1.operations[0].facility, 0);
+  EXPECT_EQ(j1.operations[0].processing, 8);
+  EXPECT_EQ(j1.operations[1].facility, 1);
+  EXPECT_EQ(j1.operations[1].processing, 16);
+  EXPECT_EQ(j1.operations[2].facility, 3);
+  EXPECT_EQ(j1.operations[2].processing, 12);
+  EXPECT_EQ(j1.origin, 0);
+  EXPECT_EQ(j1.destination, 0);
+  EXPECT_EQ(problem->travel[0][0][1], 6);
+  EXPECT_EQ(problem->travel[0][1][0], 12);
+  ASSERT_EQ(problem->rovers.size(), 1u);
+  EXPECT_EQ(problem->rovers[0].capacity, 1);
+  EXPECT_EQ(problem->rovers[0].load_duration, 0);
+}
+
+TEST(FmsReader, AllPairsParseAndCompile) {
+  if (!fs::exists(kFmsDir)) GTEST_SKIP() << kFmsDir << " is not there";
+  int pairs = 0;
+  for (const char* jobset : {"01", "02", "04", "05", "07", "08", "09"}) {
+    for (int layout = 1; layout <= 4; ++layout) {
+      const std::string jobset_path = (kFmsDir / ("Jobset" + std::string(jobset) + ".txt")).string();
+      const std::string layout_path = (kFmsDir / ("Layout" + std::to_string(layout) + ".txt")).string();
+      StatusOr<RobotProblem> problem = ReadBilgeUlusoy(jobset_path, layout_path);
+      ASSERT_TRUE(problem.ok()) << problem.status().message();
+      EXPECT_GE(problem->jobs.size(), 5u);
+      StatusOr<RobotModel> robot = CompileRobotProblem(*problem);
+      ASSERT_TRUE(robot.ok()) << robot.status().message();
+      EXPECT_GT(CalcRobotLowerBound(*problem, *robot), 0);
+      ++pairs;
+    }
+  }
+  EXPECT_EQ(pairs, 28);
+}
+
+TEST(FmsReaderErrors, MachineOutOfRange) {
+  const std::string layout = WriteFile("Layout.txt", kLayout);
+  const std::string jobset = WriteFile("BadMachine.txt", "1 4 2\n1 2 7 5 1 6\n");
+  StatusOr<RobotProblem> problem = ReadBilgeUlusoy(jobset, layout);
+  ASSERT_FALSE(problem.ok());
+  EXPECT_EQ(problem.status().message(), "BadMachine.txt:2: job 1, operation 1: machine = 7: must be in 1..4");
+}
+
+TEST(FmsReaderErrors, JobLineEndsEarly) {
+  const std::string layout = WriteFile("Layout.txt", kLayout);
+  const std::string jobset = WriteFile("Short.txt", "2 4 2\n2 1 1 5\n1 1 2 6\n");
+  StatusOr<RobotProblem> problem = ReadBilgeUlusoy(jobset, layout);
+  ASSERT_FALSE(problem.ok());
+  EXPECT_EQ(problem.status().message(),
+            "Short.txt:2: job 1, operation 2: the number of alternative machines was expected, but the "
+            "line ends (one job per line)");
+}
+
+TEST(FmsReaderErrors, LayoutSizeDoesNotMatchTheMachines) {
+  const std::string layout = WriteFile("Layout3x3.txt", "3\n0 1 1\n1 0 1\n1 1 0\n");
+  const std::string jobset = WriteFile("Four.txt", "1 4 2\n1 1 1 5\n");
+  StatusOr<RobotProblem> problem = ReadBilgeUlusoy(jobset, layout);
+  ASSERT_FALSE(problem.ok());
+  EXPECT_EQ(problem.status().message(),
+            "Four.txt:1: 4 machines, but layout Layout3x3.txt has 3 nodes: expected 5 (the L/U station and "
+            "one per machine)");
+}
+
+TEST(FmsReaderErrors, NotANumberInTheLayout) {
+  const std::string layout = WriteFile("LayoutX.txt", "3\n0 1 1\n1 x 1\n1 1 0\n");
+  const std::string jobset = WriteFile("Two.txt", "1 2 2\n1 1 1 5\n");
+  StatusOr<RobotProblem> problem = ReadBilgeUlusoy(jobset, layout);
+  ASSERT_FALSE(problem.ok());
+  EXPECT_EQ(problem.status().message(),
+            "LayoutX.txt:3: expected travel time from node 1 to node 1 (an integer), found 'x'");
+}
+
+}  // namespace
+}  // namespace roverloop::core
