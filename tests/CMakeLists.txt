@@ -1,3 +1,4 @@
 # One GoogleTest executable per library, tests/<folder>/*_test.cc.
 add_subdirectory(core)
 add_subdirectory(proto)
+add_subdirectory(world)
