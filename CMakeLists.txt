@@ -35,6 +35,7 @@ get_filename_component(ROVERLOOP_BENCHMARKS_DIR "${ROVERLOOP_BENCHMARKS_DIR}" AB
 
 add_subdirectory(core)
 add_subdirectory(proto)
+add_subdirectory(agents)
 add_subdirectory(world)
 add_subdirectory(cli)
 

@@ -1,0 +1,244 @@
+#include "agents/execution_monitor.h"
+
+#include <algorithm>
+
+namespace roverloop::agents {
+namespace {
+
+using core::ActivityId;
+using core::RobotActivityKind;
+using core::Time;
+
+std::string Interval(Time from, Time to) {
+  return "[" + std::to_string(from) + ", " + std::to_string(to) + ")";
+}
+
+}  // namespace
+
+ExecutionMonitor::ExecutionMonitor(const ActivityCatalog& catalog, std::string rover_name)
+    : catalog_(&catalog), rover_name_(std::move(rover_name)) {
+  const core::Model& model = catalog.robot().model;
+  facts_.resize(static_cast<size_t>(catalog.num_activities()));
+  for (size_t a = 0; a < facts_.size(); ++a) facts_[a].duration = model.activities[a].duration;
+}
+
+ActivityId ExecutionMonitor::Resolve(const proto::ActionReport& report) const {
+  if (report.has_activity()) {
+    if (auto a = catalog_->Find(report.activity())) return *a;
+  }
+  // A process report may name only its job and facility.
+  const bool process = report.kind() == proto::ActionReport::PROCESS_STARTED ||
+                       report.kind() == proto::ActionReport::PROCESS_DONE;
+  const int job = catalog_->FindJob(report.job());
+  const int facility = catalog_->FindFacility(report.facility());
+  if (!process || job < 0 || facility < 0) return -1;
+  for (ActivityId a : catalog_->robot().job_activities[static_cast<size_t>(job)]) {
+    const core::RobotActivity& info = catalog_->robot().activities[static_cast<size_t>(a)];
+    if (info.kind == RobotActivityKind::kProcess && info.facility == facility) return a;
+  }
+  return -1;
+}
+
+SenseResult ExecutionMonitor::Sense(const proto::Observation& observation, const core::Model& model,
+                                    const core::Schedule& schedule) {
+  SenseResult result;
+  const Time now = observation.time();
+  auto planned_end = [&](ActivityId a) {
+    return schedule.start[static_cast<size_t>(a)] + model.activities[static_cast<size_t>(a)].duration;
+  };
+  for (const proto::ActionReport& report : observation.reports()) {
+    const bool starts = report.kind() == proto::ActionReport::LOAD_STARTED ||
+                        report.kind() == proto::ActionReport::UNLOAD_STARTED ||
+                        report.kind() == proto::ActionReport::PROCESS_STARTED;
+    const bool ends = report.kind() == proto::ActionReport::LOAD_DONE ||
+                      report.kind() == proto::ActionReport::UNLOAD_DONE ||
+                      report.kind() == proto::ActionReport::PROCESS_DONE;
+    if (!starts && !ends) continue;
+    const ActivityId a = Resolve(report);
+    if (a < 0) {
+      ++unmatched_reports_;
+      continue;
+    }
+    ActivityFacts& f = facts_[static_cast<size_t>(a)];
+    const std::string& name = model.activities[static_cast<size_t>(a)].name;
+    if (!f.started) {
+      f.started = true;
+      // A completion whose start was never reported started no later than planned.
+      f.start = starts ? report.time()
+                       : std::min(report.time(), schedule.start[static_cast<size_t>(a)]);
+      if (f.start != schedule.start[static_cast<size_t>(a)]) {
+        result.deviations.push_back(name + " started at " + std::to_string(f.start) +
+                                    " instead of " +
+                                    std::to_string(schedule.start[static_cast<size_t>(a)]));
+      }
+    }
+    if (ends && !f.done) {
+      f.done = true;
+      f.end = std::max(report.time(), f.start);
+      if (f.end != planned_end(a)) {
+        result.deviations.push_back(name + " ended at " + std::to_string(f.end) + " instead of " +
+                                    std::to_string(planned_end(a)));
+      }
+    }
+  }
+  for (const proto::Event& event : observation.events()) {
+    std::string change = Apply(event, schedule);
+    if (!change.empty()) result.events.push_back(std::move(change));
+  }
+  // Late starts and overruns against the current schedule.
+  for (ActivityId a = 0; a < static_cast<ActivityId>(facts_.size()); ++a) {
+    const ActivityFacts& f = facts_[static_cast<size_t>(a)];
+    const std::string& name = model.activities[static_cast<size_t>(a)].name;
+    if (!f.started && schedule.start[static_cast<size_t>(a)] < now) {
+      result.deviations.push_back(name + " not started at " + std::to_string(now) + " (planned " +
+                                  std::to_string(schedule.start[static_cast<size_t>(a)]) + ")");
+    } else if (f.started && !f.done && planned_end(a) < now) {
+      result.deviations.push_back(name + " still running at " + std::to_string(now) +
+                                  " (planned end " + std::to_string(planned_end(a)) + ")");
+    }
+  }
+  return result;
+}
+
+std::string ExecutionMonitor::Apply(const proto::Event& event, const core::Schedule& schedule) {
+  const core::Model& model = catalog_->robot().model;
+  switch (event.kind_case()) {
+    case proto::Event::kActivityDelay: {
+      const auto a = catalog_->Find(event.activity_delay().activity());
+      if (!a || event.activity_delay().amount() <= 0) return "";
+      ActivityFacts& f = facts_[static_cast<size_t>(*a)];
+      if (f.started) return "";
+      const Time postponed = schedule.start[static_cast<size_t>(*a)] + event.activity_delay().amount();
+      f.release = std::max(f.release, postponed);
+      return "activity delay of " + model.activities[static_cast<size_t>(*a)].name + " (+" +
+             std::to_string(event.activity_delay().amount()) + ")";
+    }
+    case proto::Event::kDurationChange: {
+      const auto a = catalog_->Find(event.duration_change().activity());
+      if (!a || event.duration_change().extra() <= 0) return "";
+      ActivityFacts& f = facts_[static_cast<size_t>(*a)];
+      if (f.done) return "";
+      f.duration += event.duration_change().extra();
+      return "duration change of " + model.activities[static_cast<size_t>(*a)].name + " (+" +
+             std::to_string(event.duration_change().extra()) + ")";
+    }
+    case proto::Event::kFacilityBreakdown: {
+      const proto::FacilityBreakdown& b = event.facility_breakdown();
+      const int facility = catalog_->FindFacility(b.facility());
+      if (facility < 0 || b.to() <= b.from()) return "";
+      const std::string text = "breakdown of facility '" + b.facility() + "' over " + Interval(b.from(), b.to());
+      ghosts_.push_back({GhostActivity::Kind::kFacility, facility, b.from(), b.to(), 0, text});
+      return text;
+    }
+    case proto::Event::kCapacityLoss: {
+      const proto::CapacityLoss& c = event.capacity_loss();
+      if (c.rover() != rover_name_ || c.amount() <= 0 || c.to() <= c.from()) return "";
+      const std::string text = "capacity loss of " + std::to_string(c.amount()) + " over " +
+                               Interval(c.from(), c.to());
+      ghosts_.push_back({GhostActivity::Kind::kCapacity, -1, c.from(), c.to(), c.amount(), text});
+      return text;
+    }
+    case proto::Event::kEnergyLoss: {
+      const proto::EnergyLoss& e = event.energy_loss();
+      if (e.rover() != rover_name_ || e.amount() <= 0) return "";
+      const std::string text = "energy loss of " + std::to_string(e.amount()) + " at " +
+                               std::to_string(event.time());
+      AddEnergyGhost(event.time(), e.amount(), text);
+      return text;
+    }
+    case proto::Event::KIND_NOT_SET:
+      return "";
+  }
+  return "";
+}
+
+void ExecutionMonitor::AddEnergyGhost(Time at, int64_t amount, std::string name) {
+  ghosts_.push_back({GhostActivity::Kind::kEnergy, -1, at, at, amount, std::move(name)});
+}
+
+bool ExecutionMonitor::AllDone() const {
+  return std::all_of(facts_.begin(), facts_.end(), [](const ActivityFacts& f) { return f.done; });
+}
+
+core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
+  const core::RobotModel& robot = catalog_->robot();
+  core::Model model = robot.model;
+  const Time horizon = model.horizon;
+  const size_t n = facts_.size();
+  std::vector<Time> duration(n);
+  for (size_t a = 0; a < n; ++a) {
+    const ActivityFacts& f = facts_[a];
+    duration[a] = f.done ? f.end - f.start : f.duration;
+  }
+  // A process already running into a breakdown is paused by it: it absorbs the outage,
+  // and the ghost is not posted (the facility is held by the process anyway).
+  std::vector<bool> absorbed(ghosts_.size(), false);
+  for (size_t g = 0; g < ghosts_.size(); ++g) {
+    const GhostActivity& ghost = ghosts_[g];
+    if (ghost.kind != GhostActivity::Kind::kFacility) continue;
+    for (ActivityId a : model.unary_resources[static_cast<size_t>(ghost.facility)].activities) {
+      const ActivityFacts& f = facts_[static_cast<size_t>(a)];
+      if (!f.started || f.start >= ghost.to || f.start + duration[static_cast<size_t>(a)] <= ghost.from) {
+        continue;
+      }
+      absorbed[g] = true;
+      if (!f.done) duration[static_cast<size_t>(a)] += ghost.to - std::max(ghost.from, f.start);
+    }
+  }
+  for (size_t a = 0; a < n; ++a) {
+    const ActivityFacts& f = facts_[a];
+    if (f.started && !f.done) duration[a] = std::max(duration[a], now - f.start);
+    model.activities[a].duration = duration[a];
+  }
+
+  for (size_t g = 0; g < ghosts_.size(); ++g) {
+    // Ghost g is always activity n + g, so that kept precedences keep their meaning;
+    // an absorbed or empty one holds no resource.
+    const GhostActivity& ghost = ghosts_[g];
+    const Time from = std::min(ghost.from, horizon);
+    const Time to = std::max(from, std::min(ghost.to, horizon));
+    const ActivityId id = model.AddActivity(kGhostPrefix + ghost.name, to - from);
+    model.AddConstraint(core::kOrigin, core::StartOf(id), from, from);
+    if (absorbed[g] || (ghost.kind != GhostActivity::Kind::kEnergy && from >= to)) continue;
+    switch (ghost.kind) {
+      case GhostActivity::Kind::kFacility:
+        model.unary_resources[static_cast<size_t>(ghost.facility)].activities.push_back(id);
+        break;
+      case GhostActivity::Kind::kCapacity:
+        model.cumulative_resources[static_cast<size_t>(robot.capacity[0])].uses.push_back(
+            {core::StartOf(id), core::EndOf(id), ghost.amount, ghost.name});
+        break;
+      case GhostActivity::Kind::kEnergy:
+        model.reservoirs[static_cast<size_t>(robot.battery[0])].consumptions.push_back(
+            {core::StartOf(id), ghost.amount, kGhostPrefix + ghost.name});
+        break;
+    }
+  }
+
+  for (size_t a = 0; a < n; ++a) {
+    const ActivityFacts& f = facts_[a];
+    const core::PointId start = core::StartOf(static_cast<ActivityId>(a));
+    if (f.started) {
+      model.AddConstraint(core::kOrigin, start, f.start, f.start);
+    } else {
+      const Time release = std::max(f.release, now);
+      if (release > 0) model.AddPrecedence(core::kOrigin, start, release);
+    }
+  }
+  // The rover is already on its way to `committed`: it is the next arm activity.
+  if (committed >= 0 && !facts_[static_cast<size_t>(committed)].started) {
+    const core::UnaryResource& arm = model.unary_resources[static_cast<size_t>(robot.arm[0])];
+    size_t c = 0;
+    while (c < arm.activities.size() && arm.activities[c] != committed) ++c;
+    for (size_t y = 0; y < arm.activities.size() && c < arm.activities.size(); ++y) {
+      const ActivityId other = arm.activities[y];
+      if (other == committed || facts_[static_cast<size_t>(other)].started) continue;
+      const Time setup = arm.setup_matrix[static_cast<size_t>(arm.setup_class[c])]
+                                         [static_cast<size_t>(arm.setup_class[y])];
+      model.AddPrecedence(core::EndOf(committed), core::StartOf(other), setup);
+    }
+  }
+  return model;
+}
+
+}  // namespace roverloop::agents

@@ -1,0 +1,114 @@
+#pragma once
+/// The execution monitor of the SPA loop (DESIGN.md, "The SPA loop"; seed paper,
+/// sec. 4): it reads what the rover reports and the exogenous events it is told of,
+/// keeps the facts (actual starts and ends, longer durations, postponed starts, ghost
+/// activities for resources that become unavailable) and builds from them the agent's
+/// current temporal model:
+///  - an executed activity's start is fixed at its actual time, and its duration is
+///    what it really took once it is done;
+///  - an activity not started yet gets start >= max(now, its postponed start);
+///  - a running activity lasts at least until now (end >= now while not done); a
+///    duration change adds its extra time;
+///  - a facility breakdown [t1, t2) is a ghost activity fixed at [t1, t2) on the
+///    facility's unary resource; a process that already runs into it is paused by it
+///    instead (its duration grows by the outage and the ghost is not posted);
+///  - a capacity loss is a ghost use of the rover's carrying capacity over [t1, t2);
+///  - an energy loss (or a sensed battery below the predicted level) is a ghost
+///    consumption of the battery at a zero-length ghost activity fixed at its time.
+/// Ghost intervals are clipped to the model's horizon.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "agents/activity_catalog.h"
+#include "core/model.h"
+#include "proto/spa.pb.h"
+
+namespace roverloop::agents {
+
+/// Ghost activities, and their capacity uses and battery consumptions, are named with
+/// this prefix and the event's description.
+inline constexpr const char* kGhostPrefix = "ghost: ";
+
+/// What the monitor knows of one activity of the mission.
+struct ActivityFacts {
+  bool started = false;
+  bool done = false;
+  /// Actual times, valid once started / done.
+  core::Time start = 0;
+  core::Time end = 0;
+  /// The planned duration plus every duration change known so far.
+  core::Time duration = 0;
+  /// The earliest start set by activity delays (0: none).
+  core::Time release = 0;
+};
+
+/// A resource made unavailable by an exogenous event: a ghost activity of the model.
+struct GhostActivity {
+  enum class Kind { kFacility, kCapacity, kEnergy };
+  Kind kind = Kind::kFacility;
+  /// For kFacility: the facility index.
+  int facility = -1;
+  /// The interval [from, to) (from == to for an energy consumption).
+  core::Time from = 0;
+  core::Time to = 0;
+  /// Units of capacity, or energy units.
+  int64_t amount = 0;
+  std::string name;
+};
+
+/// What one observation told the monitor.
+struct SenseResult {
+  /// Deviations of the execution from the current schedule (actual times that differ,
+  /// late starts, overruns), in words. Propagation absorbs them unless they make a
+  /// resource conflict.
+  std::vector<std::string> deviations;
+  /// Exogenous events that changed the model, in words; each calls for a repair.
+  std::vector<std::string> events;
+};
+
+/// Monitors one rover's activities. Rover index 0 of the catalog's robot model is the
+/// agent's rover (the agent compiles its own jobs for it alone).
+class ExecutionMonitor {
+ public:
+  /// `catalog` must outlive the monitor; `rover_name` selects the capacity and energy
+  /// events meant for this rover.
+  ExecutionMonitor(const ActivityCatalog& catalog, std::string rover_name);
+
+  /// Records the reports and events of `observation`. `model` and `schedule` are the
+  /// agent's current ones (what the deviations are measured against). Reports and
+  /// events that name nothing of this agent are ignored; they never fail.
+  SenseResult Sense(const proto::Observation& observation, const core::Model& model,
+                    const core::Schedule& schedule);
+
+  /// Adds a ghost consumption of `amount` energy units at time `at` (battery
+  /// resynchronisation).
+  void AddEnergyGhost(core::Time at, int64_t amount, std::string name);
+
+  /// The temporal model of the mission as known at `now` (see the file comment).
+  /// `committed`, when >= 0, is the not-yet-started arm activity the rover is already
+  /// heading for: every other unstarted arm activity then comes after it.
+  core::Model MakeModel(core::Time now, core::ActivityId committed) const;
+
+  const ActivityFacts& facts(core::ActivityId a) const { return facts_[static_cast<size_t>(a)]; }
+  const std::vector<GhostActivity>& ghosts() const { return ghosts_; }
+  /// True when every activity of the mission is done.
+  bool AllDone() const;
+  /// Reports that could not be matched to an activity of this agent.
+  int64_t unmatched_reports() const { return unmatched_reports_; }
+
+ private:
+  /// The activity a report is about, or -1.
+  core::ActivityId Resolve(const proto::ActionReport& report) const;
+  /// Applies one event; returns its description when it changed the model, else "".
+  std::string Apply(const proto::Event& event, const core::Schedule& schedule);
+
+  const ActivityCatalog* catalog_;
+  std::string rover_name_;
+  std::vector<ActivityFacts> facts_;
+  std::vector<GhostActivity> ghosts_;
+  int64_t unmatched_reports_ = 0;
+};
+
+}  // namespace roverloop::agents

@@ -1,0 +1,161 @@
+#include "agents/rescheduling_manager.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "agents/schedule_chaining.h"
+#include "core/esta.h"
+#include "core/random.h"
+#include "core/solver.h"
+
+namespace roverloop::agents {
+namespace {
+
+using core::Time;
+using Clock = std::chrono::steady_clock;
+
+std::vector<Time> DurationsOf(const core::Model& model) {
+  std::vector<Time> out;
+  out.reserve(model.activities.size());
+  for (const core::Activity& a : model.activities) out.push_back(a.duration);
+  return out;
+}
+
+std::vector<core::Precedence> PostedOf(const core::PartialOrderSchedule& pos) {
+  std::vector<core::Precedence> out;
+  out.reserve(static_cast<size_t>(pos.num_posted()));
+  for (int i = 0; i < pos.num_posted(); ++i) out.push_back(pos.posted(i));
+  return out;
+}
+
+}  // namespace
+
+const char* RepairStrategyName(RepairStrategy strategy) {
+  return strategy == RepairStrategy::kGlobal ? "global" : "local";
+}
+
+ReschedulingManager::ReschedulingManager(ReschedulingOptions options, int mission_activities)
+    : options_(options), mission_activities_(mission_activities) {}
+
+Time ReschedulingManager::CalcMissionMakespan(const core::Schedule& schedule) const {
+  Time makespan = 0;
+  const size_t n = std::min({static_cast<size_t>(mission_activities_), schedule.start.size(), durations_.size()});
+  for (size_t a = 0; a < n; ++a) makespan = std::max(makespan, schedule.start[a] + durations_[a]);
+  return makespan;
+}
+
+core::Status ReschedulingManager::Plan(const core::Model& model) {
+  core::SolverOptions solver;
+  solver.seed = options_.seed;
+  solver.local_search = false;
+  solver.iflat.max_fail = options_.plan_max_fail;
+  solver.iflat.max_iterations = options_.plan_max_iterations;
+  const core::SolveResult result = core::Solve(model, solver);
+  if (!result.found) return core::Status::Error("no initial plan: " + result.message);
+  schedule_ = result.schedule;
+  durations_ = DurationsOf(model);
+  kept_ = MakeChainPrecedences(model, schedule_);
+  return core::Status();
+}
+
+int ReschedulingManager::Repost(core::PartialOrderSchedule& pos) const {
+  int dropped = 0;
+  const core::PointId points = pos.model().num_points();
+  for (const core::Precedence& p : kept_) {
+    // A precedence that the new facts contradict is dropped; ESTA re-levels its conflict.
+    if (p.from == p.to || p.from >= points || p.to >= points || !pos.Post(p)) ++dropped;
+  }
+  return dropped;
+}
+
+core::StatusOr<bool> ReschedulingManager::Propagate(const core::Model& model) {
+  core::StatusOr<core::PartialOrderSchedule> made = core::PartialOrderSchedule::Make(model);
+  if (!made.ok()) return made.status();
+  core::PartialOrderSchedule& pos = made.value();
+  Repost(pos);
+  if (!core::CalcResourceConflicts(pos, core::McsSampling::kLinear).empty()) return false;
+  schedule_ = pos.EarliestSchedule();
+  durations_ = DurationsOf(model);
+  kept_ = PostedOf(pos);
+  return true;
+}
+
+core::SolveResult ReschedulingManager::SolveWithBudget(const core::Model& model, bool iflat) const {
+  core::IflatOptions options;
+  options.seed = core::Prng::DeriveSeed(options_.seed, 1000 + static_cast<uint64_t>(repairs_));
+  options.max_fail = iflat ? options_.repair_max_fail : 0;
+  options.max_iterations = iflat ? options_.repair_max_iterations : 0;
+  return core::SolveIflat(model, options);
+}
+
+std::vector<RepairOutcome> ReschedulingManager::Repair(const core::Model& model, Time now,
+                                                      const std::string& cause) {
+  std::vector<RepairOutcome> out;
+  out.push_back(RepairOnce(model, now, cause, options_.strategy));
+  if (!out.back().record.succeeded() && options_.strategy == RepairStrategy::kLocal &&
+      out.back().record.failure().rfind("temporal", 0) != 0) {
+    out.push_back(RepairOnce(model, now, cause + " (after a failed local repair)", RepairStrategy::kGlobal));
+  }
+  return out;
+}
+
+RepairOutcome ReschedulingManager::RepairOnce(const core::Model& model, Time now,
+                                              const std::string& cause, RepairStrategy strategy) {
+  const Clock::time_point started = Clock::now();
+  ++repairs_;
+  RepairOutcome outcome;
+  proto::RepairRecord& record = outcome.record;
+  record.set_time(now);
+  record.set_strategy(strategy == RepairStrategy::kGlobal ? proto::RepairRecord::GLOBAL
+                                                          : proto::RepairRecord::LOCAL);
+  record.set_cause(cause);
+  record.set_makespan_before(mission_makespan());
+  auto finish = [&](bool succeeded, int64_t work, std::string failure) {
+    record.set_succeeded(succeeded);
+    record.set_work(work);
+    record.set_failure(std::move(failure));
+    record.set_makespan_after(mission_makespan());
+    outcome.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();
+    return outcome;
+  };
+
+  core::StatusOr<core::PartialOrderSchedule> made = core::PartialOrderSchedule::Make(model);
+  if (!made.ok()) return finish(false, 0, "temporal inconsistency: " + made.status().message());
+  core::PartialOrderSchedule& pos = made.value();
+
+  core::Schedule candidate;
+  std::vector<core::Precedence> candidate_kept;
+  int64_t work = 0;
+  if (strategy == RepairStrategy::kLocal) {
+    Repost(pos);
+    const core::EstaResult esta = core::RunEsta(pos, core::EstaOptions{}, nullptr);
+    work = esta.steps + pos.network().propagation_work();
+    if (!esta.solved) return finish(false, work, "extended ESTA found no repair: " + esta.dead_end);
+    candidate = pos.EarliestSchedule();
+    candidate_kept = PostedOf(pos);
+  } else {
+    const core::SolveResult solved = SolveWithBudget(model, options_.iflat_after_repair);
+    work = pos.network().propagation_work() + solved.iterations;
+    if (!solved.found) return finish(false, work, solved.message);
+    candidate = solved.schedule;
+    candidate_kept = MakeChainPrecedences(model, candidate);
+  }
+  // IFLAT after a local repair: kept only when it shortens the mission.
+  const std::vector<Time> previous_durations = durations_;
+  durations_ = DurationsOf(model);
+  if (strategy == RepairStrategy::kLocal && options_.iflat_after_repair) {
+    const core::SolveResult improved = SolveWithBudget(model, true);
+    work += improved.iterations;
+    if (improved.found && CalcMissionMakespan(improved.schedule) < CalcMissionMakespan(candidate)) {
+      candidate = improved.schedule;
+      candidate_kept = MakeChainPrecedences(model, candidate);
+    }
+  }
+  durations_ = previous_durations;
+  schedule_ = std::move(candidate);
+  durations_ = DurationsOf(model);
+  kept_ = std::move(candidate_kept);
+  return finish(true, work, "");
+}
+
+}  // namespace roverloop::agents

@@ -1,0 +1,225 @@
+#include "agents/rover_agent.h"
+
+#include <algorithm>
+#include <set>
+
+#include "core/random.h"
+#include "core/validator.h"
+
+namespace roverloop::agents {
+namespace {
+
+using core::Time;
+
+// At most a few descriptions, then how many more: causes stay readable.
+std::string Join(const std::vector<std::string>& parts) {
+  constexpr size_t kShown = 3;
+  std::string out;
+  for (size_t i = 0; i < parts.size() && i < kShown; ++i) out += (i > 0 ? "; " : "") + parts[i];
+  if (parts.size() > kShown) out += "; and " + std::to_string(parts.size() - kShown) + " more";
+  return out;
+}
+
+}  // namespace
+
+RoverAgent::RoverAgent(const core::RobotProblem& problem, int rover, AgentOptions options,
+                       std::vector<int> jobs)
+    : options_(options), jobs_(std::move(jobs)) {
+  const int num_rovers = static_cast<int>(problem.rovers.size());
+  if (rover < 0 || rover >= num_rovers || problem.travel.size() != problem.rovers.size() ||
+      problem.transport_energy.size() != problem.rovers.size()) {
+    status_ = core::Status::Error("rover = " + std::to_string(rover) + ": must be in [0, " +
+                                  std::to_string(num_rovers) +
+                                  ") with a travel and energy matrix per rover");
+    rover = -1;
+  }
+  if (jobs_.empty()) {
+    for (size_t j = 0; j < problem.jobs.size(); ++j) jobs_.push_back(static_cast<int>(j));
+  }
+  std::set<int> seen;
+  for (size_t k = 0; k < jobs_.size() && status_.ok(); ++k) {
+    const int j = jobs_[k];
+    if (j < 0 || j >= static_cast<int>(problem.jobs.size()) || !seen.insert(j).second) {
+      status_ = core::Status::Error("jobs[" + std::to_string(k) + "] = " + std::to_string(j) +
+                                    ": must be a distinct job index in [0, " +
+                                    std::to_string(problem.jobs.size()) + ")");
+    }
+  }
+  if (status_.ok()) {
+    // The agent's own problem: its jobs, its rover alone (rover 0), every site and facility.
+    const size_t r = static_cast<size_t>(rover);
+    rover_name_ = problem.rovers[r].name;
+    problem_.name = problem.name;
+    problem_.sites = problem.sites;
+    problem_.facilities = problem.facilities;
+    for (int j : jobs_) problem_.jobs.push_back(problem.jobs[static_cast<size_t>(j)]);
+    problem_.rovers = {problem.rovers[r]};
+    problem_.travel = {problem.travel[r]};
+    problem_.transport_energy = {problem.transport_energy[r]};
+    core::StatusOr<core::RobotModel> compiled = core::CompileRobotProblem(problem_);
+    if (compiled.ok()) {
+      robot_ = std::move(compiled).value();
+    } else {
+      status_ = compiled.status();
+    }
+  }
+  model_ = robot_.model;
+  catalog_ = std::make_unique<ActivityCatalog>(problem_, robot_);
+  monitor_ = std::make_unique<ExecutionMonitor>(*catalog_, rover_name_);
+  ReschedulingOptions manager;
+  manager.strategy = options_.strategy;
+  manager.iflat_after_repair = options_.iflat_after_repair;
+  manager.repair_max_fail = options_.repair_max_fail;
+  manager.repair_max_iterations = options_.repair_max_iterations;
+  manager.plan_max_fail = options_.plan_max_fail;
+  manager.plan_max_iterations = options_.plan_max_iterations;
+  manager.seed = core::Prng::DeriveSeed(options_.seed, static_cast<uint64_t>(std::max(rover, 0)));
+  manager_ = std::make_unique<ReschedulingManager>(manager, catalog_->num_activities());
+  report_.rover = rover_name_;
+  if (status_.ok()) dispatcher_ = std::make_unique<Dispatcher>(*catalog_, *monitor_, rover_name_);
+}
+
+core::Status RoverAgent::Plan() {
+  if (!status_.ok()) return status_;
+  if (planned_) return core::Status::Error("Plan() was already called: the agent plans once");
+  core::Status planned = manager_->Plan(model_);
+  if (!planned.ok()) return planned;
+  planned_ = true;
+  const core::Schedule& schedule = manager_->schedule();
+  report_.activities.clear();
+  for (core::ActivityId a = 0; a < catalog_->num_activities(); ++a) {
+    ActivityExecution& e = report_.activities.emplace_back();
+    e.name = model_.activities[static_cast<size_t>(a)].name;
+    e.ref = catalog_->RefOf(a);
+    e.planned_start = schedule.start[static_cast<size_t>(a)];
+    e.planned_end = e.planned_start + model_.activities[static_cast<size_t>(a)].duration;
+  }
+  report_.planned_makespan = manager_->mission_makespan();
+  return core::Status();
+}
+
+void RoverAgent::Fail(Time now, const std::string& why) {
+  report_.failed = true;
+  report_.failure = "mission failed at time " + std::to_string(now) + ": " + why;
+}
+
+bool RoverAgent::Reschedule(Time now, const std::string& event_cause, const std::string& deviation) {
+  core::Model model = monitor_->MakeModel(now, dispatcher_->committed());
+  std::string cause = event_cause;
+  if (cause.empty()) {
+    core::StatusOr<bool> propagated = manager_->Propagate(model);
+    if (!propagated.ok()) {
+      Fail(now, "temporal inconsistency after " + deviation + ": " + propagated.status().message());
+      return false;
+    }
+    if (*propagated) {
+      model_ = std::move(model);
+      ++report_.propagations;
+      return true;
+    }
+    cause = "resource conflict after " + deviation;
+  }
+  bool succeeded = false;
+  std::string failure;
+  for (RepairOutcome& outcome : manager_->Repair(model, now, cause)) {
+    outcome.record.set_rover(rover_name_);
+    succeeded = outcome.record.succeeded();
+    failure = outcome.record.failure();
+    report_.repairs.push_back(std::move(outcome.record));
+    report_.repair_wall_seconds.push_back(outcome.wall_seconds);
+  }
+  if (!succeeded) {
+    Fail(now, "no schedule repairs " + cause + ": " + failure);
+    return false;
+  }
+  model_ = std::move(model);
+  return true;
+}
+
+bool RoverAgent::ResynchroniseBattery(const proto::Observation& observation) {
+  const Time now = observation.time();
+  if (!options_.resynchronise_battery || observation.at_site().empty()) return false;
+  const core::Reservoir& battery = model_.reservoirs[static_cast<size_t>(robot_.battery[0])];
+  // The predicted level just before the commands of this cycle: every consumption
+  // before now, and the ghost ones at now (the world has already applied those).
+  Time last = 0;
+  int64_t level = battery.initial;
+  const std::string prefix = kGhostPrefix;
+  for (const core::ReservoirLevel& entry : core::CalcReservoirLevels(model_, battery, schedule())) {
+    const bool ghost_now = entry.time == now && entry.after.rfind(prefix, 0) == 0;
+    if (entry.time >= now && !ghost_now) break;
+    last = entry.time;
+    level = entry.level;
+  }
+  const int64_t predicted = std::min(battery.ceiling, level + battery.production_per_unit * (now - last));
+  if (observation.battery_level() >= predicted) return false;
+  monitor_->AddEnergyGhost(now, predicted - observation.battery_level(),
+                           "battery resynchronisation: sensed " +
+                               std::to_string(observation.battery_level()) + ", predicted " +
+                               std::to_string(predicted));
+  return true;
+}
+
+void RoverAgent::UpdateActuals() {
+  for (core::ActivityId a = 0; a < catalog_->num_activities(); ++a) {
+    const ActivityFacts& f = monitor_->facts(a);
+    ActivityExecution& e = report_.activities[static_cast<size_t>(a)];
+    e.actual_start = f.started ? f.start : -1;
+    e.actual_end = f.done ? f.end : -1;
+    if (f.done) report_.actual_makespan = std::max(report_.actual_makespan, f.end);
+  }
+}
+
+std::vector<proto::Command> RoverAgent::Cycle(const proto::Observation& observation) {
+  if (!planned_ || report_.failed || report_.done) return {};
+  const Time now = observation.time();
+  last_time_ = now;
+  for (const proto::Event& event : observation.events()) report_.events.push_back(event);
+  const SenseResult sensed = monitor_->Sense(observation, model_, schedule());
+  UpdateActuals();
+  if (!sensed.events.empty() || !sensed.deviations.empty()) {
+    if (!Reschedule(now, Join(sensed.events), Join(sensed.deviations))) return {};
+  }
+  if (ResynchroniseBattery(observation)) {
+    const std::string cause = monitor_->ghosts().back().name;
+    if (!Reschedule(now, "", cause)) return {};
+  }
+  std::vector<proto::Command> commands = dispatcher_->Dispatch(observation, schedule());
+  if (monitor_->AllDone() && dispatcher_->AllEnded()) {
+    report_.done = true;
+    return commands;
+  }
+  if (now >= model_.horizon) {
+    Fail(now, "the mission reached its horizon " + std::to_string(model_.horizon) +
+                  " with jobs still to deliver");
+    return {};
+  }
+  return commands;
+}
+
+core::Model RoverAgent::MakeExecutedModel() const {
+  return monitor_->MakeModel(last_time_, -1);
+}
+
+core::Schedule RoverAgent::MakeExecutedSchedule() const {
+  const core::Model model = MakeExecutedModel();
+  core::Schedule executed;
+  executed.start.assign(model.activities.size(), 0);
+  const core::Schedule& current = schedule();
+  for (size_t a = 0; a < executed.start.size(); ++a) {
+    if (a < static_cast<size_t>(catalog_->num_activities()) &&
+        monitor_->facts(static_cast<core::ActivityId>(a)).started) {
+      executed.start[a] = monitor_->facts(static_cast<core::ActivityId>(a)).start;
+    } else if (a < current.start.size()) {
+      executed.start[a] = current.start[a];
+    } else {
+      // A ghost the schedule has not seen yet: it is fixed at its time.
+      const GhostActivity& ghost = monitor_->ghosts()[a - static_cast<size_t>(catalog_->num_activities())];
+      executed.start[a] = std::min(ghost.from, model.horizon);
+    }
+  }
+  executed.makespan = core::CalcMakespan(model, executed.start);
+  return executed;
+}
+
+}  // namespace roverloop::agents

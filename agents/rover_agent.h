@@ -1,0 +1,125 @@
+#pragma once
+/// One rover's Sense-Plan-Act loop (DESIGN.md, "The SPA loop"; seed paper, sec. 4). The
+/// agent plans its jobs with the core scheduler, and at each execution cycle senses an
+/// Observation (ExecutionMonitor), propagates or repairs its schedule
+/// (ReschedulingManager) and emits Commands (Dispatcher). It sees the world only
+/// through those messages. A temporal inconsistency, a schedule that cannot be
+/// repaired, or the mission passing its horizon stops the mission: failed() is true
+/// and failure() says why.
+///
+/// Everything is a function of (problem, rover, jobs, options, observations): limits
+/// are deterministic work, and the wall clock is read only to report repair latencies.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agents/activity_catalog.h"
+#include "agents/dispatcher.h"
+#include "agents/execution_monitor.h"
+#include "agents/execution_report.h"
+#include "agents/rescheduling_manager.h"
+#include "core/robot_model.h"
+#include "core/robot_problem.h"
+#include "core/status.h"
+#include "proto/spa.pb.h"
+
+namespace roverloop::agents {
+
+/// How an agent plans and repairs. Every limit is deterministic work.
+struct AgentOptions {
+  /// Local (keep the precedences, extended ESTA again) or global (solve again).
+  RepairStrategy strategy = RepairStrategy::kLocal;
+  /// Run IFLAT after each repair within repair_max_fail / repair_max_iterations.
+  bool iflat_after_repair = false;
+  int64_t repair_max_fail = 50;
+  int64_t repair_max_iterations = 500;
+  /// The initial plan's IFLAT budget.
+  int64_t plan_max_fail = 200;
+  int64_t plan_max_iterations = 5000;
+  /// Compare the sensed battery level with the predicted one while the rover stands at
+  /// a site, and add a ghost consumption for any shortfall.
+  bool resynchronise_battery = true;
+  /// Seed of the run; the agent derives its streams from (seed, rover index).
+  uint64_t seed = 1;
+};
+
+/// One rover's agent.
+class RoverAgent {
+ public:
+  /// The agent of rover `rover` of `problem`, serving the jobs whose indices are in
+  /// `jobs` (empty: every job). The problem is copied. Bad arguments (a rover or job
+  /// that does not exist, a repeated job) make Plan() return the error.
+  RoverAgent(const core::RobotProblem& problem, int rover, AgentOptions options,
+             std::vector<int> jobs = {});
+  RoverAgent(const RoverAgent&) = delete;
+  RoverAgent& operator=(const RoverAgent&) = delete;
+
+  /// Makes the initial schedule with core::Solve. Errors: bad constructor arguments, or
+  /// no schedule (the solver's reason).
+  core::Status Plan();
+
+  /// One execution cycle at `observation.time()`: sense, repair if needed, act. Returns
+  /// the commands to send (none once done or failed, or before a successful Plan()).
+  /// Observations are expected in increasing time, one per cycle.
+  std::vector<proto::Command> Cycle(const proto::Observation& observation);
+
+  /// All jobs delivered (every load and unload done and acknowledged).
+  bool done() const { return report_.done; }
+  /// The mission stopped; failure() says why in words.
+  bool failed() const { return report_.failed; }
+  const std::string& failure() const { return report_.failure; }
+  /// Makespan of the initial plan; latest actual end so far (the mission's makespan
+  /// once done).
+  core::Time planned_makespan() const { return report_.planned_makespan; }
+  core::Time actual_makespan() const { return report_.actual_makespan; }
+
+  /// Planned and actual times, events, repairs.
+  const ExecutionReport& report() const { return report_; }
+  /// The current schedule, indexed like model(): the mission's activities (those of
+  /// robot_model()) first, then the ghosts.
+  const core::Schedule& schedule() const { return manager_->schedule(); }
+  /// The current temporal model (the compiled one plus every fact and ghost).
+  const core::Model& model() const { return model_; }
+  /// The model of the execution so far: the current model with every fact the monitor
+  /// knows at the last cycle (for ValidateSchedule with MakeExecutedSchedule()).
+  core::Model MakeExecutedModel() const;
+  /// Actual starts of what has started, scheduled starts of the rest and of the ghosts;
+  /// `makespan` is that of MakeExecutedModel().
+  core::Schedule MakeExecutedSchedule() const;
+  /// The agent's compiled problem: its jobs only, its rover as rover 0.
+  const core::RobotModel& robot_model() const { return robot_; }
+  /// The agent's own problem (its jobs, its rover alone), as compiled.
+  const core::RobotProblem& problem() const { return problem_; }
+  /// Global index of each of the agent's jobs in the problem it was given.
+  const std::vector<int>& jobs() const { return jobs_; }
+  const std::string& rover_name() const { return rover_name_; }
+
+ private:
+  /// Rebuilds the model at `now` and propagates, repairing when needed (or when
+  /// `event_cause` is not empty). Returns false when the mission failed.
+  bool Reschedule(core::Time now, const std::string& event_cause, const std::string& deviation);
+  /// Adds a ghost consumption when the sensed battery is below the predicted level.
+  /// Returns true when it did.
+  bool ResynchroniseBattery(const proto::Observation& observation);
+  void Fail(core::Time now, const std::string& why);
+  void UpdateActuals();
+
+  core::Status status_;
+  AgentOptions options_;
+  std::string rover_name_;
+  std::vector<int> jobs_;
+  core::RobotProblem problem_;
+  core::RobotModel robot_;
+  core::Model model_;
+  std::unique_ptr<ActivityCatalog> catalog_;
+  std::unique_ptr<ExecutionMonitor> monitor_;
+  std::unique_ptr<Dispatcher> dispatcher_;
+  std::unique_ptr<ReschedulingManager> manager_;
+  ExecutionReport report_;
+  bool planned_ = false;
+  core::Time last_time_ = 0;
+};
+
+}  // namespace roverloop::agents
