@@ -215,6 +215,29 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
     }
   }
 
+  // The dispatcher unloads at a facility only while it is available: each facility with
+  // a ghost gets an access resource over that ghost and the unloads still to come there.
+  // (They already exclude each other on the arm, so nothing else is constrained.)
+  for (size_t f = 0; f < catalog_->problem().facilities.size(); ++f) {
+    core::UnaryResource access;
+    access.name = "access to facility " + catalog_->problem().facilities[f].name;
+    for (size_t g = 0; g < ghosts_.size(); ++g) {
+      const ActivityId id = static_cast<ActivityId>(n + g);
+      if (ghosts_[g].kind == GhostActivity::Kind::kFacility && ghosts_[g].facility == static_cast<int>(f) &&
+          !absorbed[g] && model.activities[static_cast<size_t>(id)].duration > 0) {
+        access.activities.push_back(id);
+      }
+    }
+    if (access.activities.empty()) continue;
+    for (size_t a = 0; a < n; ++a) {
+      const core::RobotActivity& info = robot.activities[a];
+      if (info.kind == RobotActivityKind::kUnload && info.facility == static_cast<int>(f) && !facts_[a].started) {
+        access.activities.push_back(static_cast<ActivityId>(a));
+      }
+    }
+    model.unary_resources.push_back(std::move(access));
+  }
+
   for (size_t a = 0; a < n; ++a) {
     const ActivityFacts& f = facts_[a];
     const core::PointId start = core::StartOf(static_cast<ActivityId>(a));

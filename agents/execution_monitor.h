@@ -12,6 +12,8 @@
 ///  - a facility breakdown [t1, t2) is a ghost activity fixed at [t1, t2) on the
 ///    facility's unary resource; a process that already runs into it is paused by it
 ///    instead (its duration grows by the outage and the ghost is not posted);
+///    while a breakdown lasts, the rover does not unload there either (an access
+///    resource over the ghost and the facility's unloads still to come);
 ///  - a capacity loss is a ghost use of the rover's carrying capacity over [t1, t2);
 ///  - an energy loss (or a sensed battery below the predicted level) is a ghost
 ///    consumption of the battery at a zero-length ghost activity fixed at its time.
