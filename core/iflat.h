@@ -32,7 +32,7 @@ struct IflatOptions {
   /// After the first schedule, the horizon is (1 + margin) x the best makespan.
   double horizon_margin = 0.1;
   /// Attempts of a randomized ESTA when the first, deterministic pass dead-ends.
-  int64_t initial_attempts = 200;
+  int64_t initial_attempts = 5000;
   EstaOptions esta;
 };
 
