@@ -9,14 +9,11 @@
 #include "core/check.h"
 
 namespace roverloop::world {
-namespace {
 
-double WrapAngle(double a) {
-  a = std::remainder(a, 2.0 * std::numbers::pi);
+double CalcWrappedAngle(double radians) {
+  const double a = std::remainder(radians, 2.0 * std::numbers::pi);
   return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
 }
-
-}  // namespace
 
 struct DrivePhysics::Impl {
   struct Body {
@@ -63,7 +60,7 @@ int DrivePhysics::AddBody(const Pose& pose) {
   fixture.filter.groupIndex = -1;
   body->CreateFixture(&fixture);
 
-  impl_->bodies.push_back({body, pose.x, pose.y, WrapAngle(pose.heading), 0.0, 0.0});
+  impl_->bodies.push_back({body, pose.x, pose.y, CalcWrappedAngle(pose.heading), 0.0, 0.0});
   return static_cast<int>(impl_->bodies.size()) - 1;
 }
 
@@ -99,7 +96,7 @@ Pose DrivePhysics::pose(int index) const {
   const Impl::Body& b = impl_->bodies[static_cast<size_t>(index)];
   const b2Vec2 p = b.body->GetPosition();
   return {b.origin_x + static_cast<double>(p.x), b.origin_y + static_cast<double>(p.y),
-          WrapAngle(b.heading_base + static_cast<double>(b.body->GetAngle()))};
+          CalcWrappedAngle(b.heading_base + static_cast<double>(b.body->GetAngle()))};
 }
 
 void DrivePhysics::SetPose(int index, const Pose& pose) {
@@ -107,7 +104,7 @@ void DrivePhysics::SetPose(int index, const Pose& pose) {
   Impl::Body& b = impl_->bodies[static_cast<size_t>(index)];
   b.origin_x = pose.x;
   b.origin_y = pose.y;
-  b.heading_base = WrapAngle(pose.heading);
+  b.heading_base = CalcWrappedAngle(pose.heading);
   b.body->SetTransform(b2Vec2(0.0f, 0.0f), 0.0f);
 }
 

@@ -20,6 +20,9 @@ struct Pose {
   double heading = 0.0;
 };
 
+/// `radians` wrapped into (-pi, pi].
+double CalcWrappedAngle(double radians);
+
 /// Rover bodies and their drive. Rovers do not collide with each other (the planner
 /// does not model traffic, and rovers share depots); linear and angular damping stand
 /// in for ground friction, so a body that is no longer driven coasts to a stop.
@@ -27,12 +30,13 @@ class DrivePhysics {
  public:
   /// Body dimensions (metres) and damping (per time unit) of every rover.
   struct BodyOptions {
-    double length_m = 1.5;
-    double width_m = 1.0;
-    double linear_damping = 2.0;
-    double angular_damping = 2.0;
+    double length_m = 1.5;         ///< along the heading, metres
+    double width_m = 1.0;          ///< metres
+    double linear_damping = 2.0;   ///< per time unit
+    double angular_damping = 2.0;  ///< per time unit
   };
 
+  /// An empty zero-gravity world whose bodies will have `options`.
   explicit DrivePhysics(BodyOptions options);
   ~DrivePhysics();
   DrivePhysics(DrivePhysics&&) noexcept;

@@ -19,6 +19,7 @@ struct Point2 {
 /// One terrain zone as the world uses it: a simple polygon (a scenario rectangle
 /// becomes its 4 corners, counter-clockwise) and what the ground does to a rover.
 struct TerrainZone {
+  /// The scenario's name of the zone.
   std::string name;
   /// Vertices in order, metres; at least 3.
   std::vector<Point2> vertices;

@@ -35,6 +35,13 @@
 ///   does an arm action whose energy it lacks; exogenous energy losses drop it at once
 ///   (to 0 at worst).
 ///
+/// One time unit [t, t+1): while any rover drives, Box2D steps in fixed substeps
+/// (WorldOptions::substeps_per_time_unit, 1/10 by default), the controller re-aiming
+/// each rover before every substep and checking its arrival after it (ARRIVED is stamped
+/// t+1); facilities not broken down at t do one unit of work; every battery charges.
+/// Then, at t+1, events due become known, delayed arm actions start, finished ones end,
+/// finished processes end and waiting items start, until nothing more falls due.
+///
 /// Events become known, and take effect, when the clock reaches their time; each
 /// rover's next observation lists them (every rover sees every event), and
 /// PROCESS_STARTED / PROCESS_DONE reports go to every rover (facilities are shared).
@@ -62,14 +69,18 @@ inline constexpr core::Time kNever = int64_t{1} << 62;
 
 /// One sample of a rover's path: at `time` (time units) it stood at (x, y), metres.
 struct PathPoint {
+  /// Time units.
   core::Time time = 0;
+  /// Position, metres.
   double x = 0.0;
   double y = 0.0;
 };
 
 /// A site of the map, as drawn.
 struct SiteInfo {
+  /// The scenario's name of the site.
   std::string name;
+  /// What the site is for (informational).
   proto::Site::Kind kind = proto::Site::OTHER;
   /// Position, metres.
   double x = 0.0;
@@ -78,7 +89,9 @@ struct SiteInfo {
 
 /// A facility and the index of its site in World::sites().
 struct FacilityInfo {
+  /// The scenario's name of the facility.
   std::string name;
+  /// Index into World::sites().
   int site = 0;
 };
 
@@ -95,11 +108,14 @@ struct WorldOptions {
   /// The rover drives forward only while its heading is within this angle of the
   /// target's bearing, radians; beyond it, it turns in place.
   double drive_heading_tolerance_rad = 0.1;
-  /// Rover body: length along the heading and width, metres.
+  /// Rover body length along the heading, metres.
   double body_length_m = 1.5;
+  /// Rover body width, metres.
   double body_width_m = 1.0;
-  /// Ground friction stand-ins, per time unit.
+  /// Ground friction stand-in on translation, per time unit (Box2D linear damping);
+  /// the drive compensates it, so it shapes stops, not cruising speed.
   double linear_damping = 2.0;
+  /// Ground friction stand-in on rotation, per time unit (Box2D angular damping).
   double angular_damping = 2.0;
   /// Inject the scenario's own scripted events (Scenario.events) at construction.
   /// Random campaigns are never drawn here: whoever draws them injects them.

@@ -4,17 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "world/world_state.h"
 
 namespace roverloop::world {
 namespace {
-
-double WrapAngle(double a) {
-  a = std::remainder(a, 2.0 * std::numbers::pi);
-  return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
-}
 
 // Once this close the rover has reached the site itself; aiming stops mattering.
 constexpr double kCaptureRadiusM = 0.01;
@@ -90,7 +84,7 @@ void World::Impl::StepDriveUnit() {
       const double dx = target.x - p.x;
       const double dy = target.y - p.y;
       const double dist = std::hypot(dx, dy);
-      const double error = WrapAngle(std::atan2(dy, dx) - p.heading);
+      const double error = CalcWrappedAngle(std::atan2(dy, dx) - p.heading);
       const double turn = std::clamp(error / h, -options.turn_rate_rad, options.turn_rate_rad);
       double forward = 0.0;
       if (std::abs(error) <= options.drive_heading_tolerance_rad) {
@@ -124,14 +118,14 @@ void World::Impl::StepDriveUnit() {
       const Pose p = physics.pose(r.body);
       const double driven = std::hypot(p.x - b.x, p.y - b.y);
       r.odometer += driven;
-      r.rotation += std::abs(WrapAngle(p.heading - b.heading));
+      r.rotation += std::abs(CalcWrappedAngle(p.heading - b.heading));
       r.battery.Drive(driven);
 
       const SiteInfo& target = sites[static_cast<size_t>(r.target)];
       const double dx = target.x - p.x;
       const double dy = target.y - p.y;
       const double dist = std::hypot(dx, dy);
-      const double error = WrapAngle(std::atan2(dy, dx) - p.heading);
+      const double error = CalcWrappedAngle(std::atan2(dy, dx) - p.heading);
       // Arrived on the site, or within tolerance with the site off the nose (it would
       // only turn on the spot to come closer).
       if (dist <= kCaptureRadiusM ||

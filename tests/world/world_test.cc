@@ -493,6 +493,53 @@ TEST(WorldTest, SameSeedSameStateHashOtherSeedDiffers) {
   EXPECT_GT(end1, end_no_slip);
 }
 
+// A fixed run's state hash, as Box2D's own tests pin theirs: a change of it is a
+// change of the simulation's behaviour (or of the Box2D build), to be made on purpose.
+TEST(WorldTest, SlipperyTourHasItsKnownStateHash) {
+  EXPECT_EQ(RunTour(Slippery(), 42), 15754255848277140665ULL);
+}
+
+TEST(WorldTest, TwoRoversShareADepotAndAFacility) {
+  proto::Scenario s = Flat();
+  *s.add_rovers() = s.rovers(0);
+  s.mutable_rovers(1)->set_name("q");
+  s.mutable_rovers(1)->set_speed(2);
+  World world(s, 1);
+  ASSERT_EQ(world.rover_count(), 2);
+  EXPECT_EQ(world.FindRover("q"), 1);
+  Command go = MakeCommand(Command::START_MOVING, "b");
+  ASSERT_TRUE(world.Apply(go).ok());
+  go.set_rover("q");
+  ASSERT_TRUE(world.Apply(go).ok());
+  for (int t = 0; t < 25; ++t) world.Advance(1);
+  // Their bodies overlap at the depot and on the way: they do not collide.
+  for (int r = 0; r < 2; ++r) {
+    const proto::Observation o = world.Observe(r);
+    EXPECT_EQ(o.at_site(), "b") << o.rover();
+    ASSERT_EQ(o.reports_size(), 2);
+    EXPECT_EQ(o.reports(1).kind(), ActionReport::ARRIVED);
+    EXPECT_NEAR(static_cast<double>(o.reports(1).time()), r == 0 ? 20.0 : 10.0, 1.0);
+  }
+  // A rover loads only what lies where it stands.
+  Command q = MakeCommand(Command::START_LOAD, "b", "j");
+  q.set_rover("q");
+  ASSERT_TRUE(world.Apply(q).ok());
+  EXPECT_EQ(world.Observe(1).reports(0).reason(), "q: START_LOAD 'j' at 'b': its item lies at 'a'");
+  // q takes j to the facility; r hears of the processing too (facilities are shared).
+  for (auto [kind, site] : {std::pair{Command::START_MOVING, "a"}, {Command::START_LOAD, "a"},
+                            {Command::START_MOVING, "lab"}, {Command::START_UNLOAD, "lab"}}) {
+    q = MakeCommand(kind, site, kind == Command::START_MOVING ? "" : "j");
+    q.set_rover("q");
+    ASSERT_TRUE(world.Apply(q).ok());
+    for (int t = 0; t < 15; ++t) world.Advance(1);
+  }
+  std::vector<ActionReport::Kind> heard_by_r;
+  const proto::Observation r_senses = world.Observe(0);
+  for (const ActionReport& report : r_senses.reports()) heard_by_r.push_back(report.kind());
+  EXPECT_EQ(heard_by_r, std::vector<ActionReport::Kind>{ActionReport::PROCESS_STARTED});
+  EXPECT_EQ(world.Observe(1).facilities(0).processing_job(), "j");
+}
+
 TEST(WorldTest, JumpingTheClockEqualsSteppingIt) {
   proto::Scenario s = Flat();
   s.mutable_rovers(0)->set_charge_rate(1);
