@@ -628,5 +628,25 @@ TEST(WorldTest, LabSingleManualTour) {
   EXPECT_LE(world.battery_level(0), 1600);
 }
 
+TEST(WorldTest, LunarOxygenBoulderFieldSlowsTheHauler) {
+  auto scenario = proto::LoadScenarioFile(std::string(ROVERLOOP_SCENARIOS_DIR) +
+                                          "/lunar-oxygen.textproto");
+  ASSERT_TRUE(scenario.ok()) << scenario.status().message();
+  World world(*scenario, scenario->seed());
+  Driver d(world);
+  Command go = MakeCommand(Command::START_MOVING, "mine_crater");
+  go.set_rover("hauler");
+  d.Do(go);
+  const ActionReport arrived = d.Until(ActionReport::ARRIVED, 20000);
+  const double straight = std::hypot(-340.0, 360.0);
+  const double speed = scenario->rovers(0).speed();
+  // The last stretch crosses the crater rim (speed factor 0.4, slips).
+  EXPECT_GT(static_cast<double>(arrived.time()), straight / speed + 100);
+  EXPECT_GE(arrived.distance_m(), straight - 0.5);
+  const Pose p = world.rover_pose(0);
+  EXPECT_LE(std::hypot(p.x + 340.0, p.y - 360.0), 0.5);
+  EXPECT_EQ(world.Observe(0).at_site(), "mine_crater");
+}
+
 }  // namespace
 }  // namespace roverloop::world
