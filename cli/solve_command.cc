@@ -13,17 +13,27 @@
 #include <unistd.h>
 
 #include "cli/benchmark_problem.h"
+#include "core/fms_reader.h"
+#include "core/robot_model.h"
 #include "core/solver.h"
 #include "core/validator.h"
+#include "proto/scenario_loader.h"
 
 namespace roverloop::cli {
 namespace {
 
 namespace fs = std::filesystem;
 
+// Besides the benchmark formats of BenchmarkFormat, two robot-problem formats:
+// "scenario" (a scenario file, planned as `roverloop plan` does) and "fms" (a Bilge &
+// Ulusoy job set and layout, "JobsetNN.txt+LayoutK.txt").
+constexpr const char* kScenarioFormat = "scenario";
+constexpr const char* kFmsFormat = "fms";
+
 struct SolveFlags {
   std::string path;
   BenchmarkFormat format = BenchmarkFormat::kJobShop;
+  std::string format_name = kFormatNames[0];
   uint64_t seed = 1;
   double time_limit_s = 10.0;
   int64_t max_fail = 5000;
@@ -36,13 +46,15 @@ void AddSearchFlags(CLI::App& command, SolveFlags& flags) {
       .add_option_function<std::string>(
           "--format",
           [&flags](const std::string& name) {
+            flags.format_name = name;
             for (int f = 0; f < 3; ++f) {
               if (name == kFormatNames[f]) flags.format = static_cast<BenchmarkFormat>(f);
             }
           },
-          "File format: jsp, rcpsp-max or sdst")
+          "File format: jsp, rcpsp-max, sdst, scenario (a scenario file) or fms (Bilge & "
+          "Ulusoy: JobsetNN.txt+LayoutK.txt)")
       ->required()
-      ->check(CLI::IsMember({kFormatNames[0], kFormatNames[1], kFormatNames[2]}));
+      ->check(CLI::IsMember({kFormatNames[0], kFormatNames[1], kFormatNames[2], kScenarioFormat, kFmsFormat}));
   command.add_option("--seed", flags.seed, "Seed of the search (IFLAT's relaxations)");
   command.add_option("--time-limit", flags.time_limit_s,
                      "Wall-clock safety cap per instance, seconds (0: none)")
@@ -66,14 +78,70 @@ std::string FormatSeconds(double s) {
   return buffer;
 }
 
+bool IsRobotFormat(const SolveFlags& flags) {
+  return flags.format_name == kScenarioFormat || flags.format_name == kFmsFormat;
+}
+
+// The two paths of "JOBSET+LAYOUT"; a bare file name on one side lives in the other's
+// folder ("dir/Jobset01.txt+Layout1.txt").
+std::pair<fs::path, fs::path> SplitFmsPair(const std::string& path) {
+  const size_t plus = path.rfind('+');
+  fs::path jobset(path.substr(0, plus)), layout(path.substr(plus + 1));
+  if (!layout.has_parent_path()) layout = jobset.parent_path() / layout;
+  if (!jobset.has_parent_path()) jobset = layout.parent_path() / jobset;
+  return {jobset, layout};
+}
+
+// A robot problem compiled like a benchmark instance: job_operations holds each job's
+// chain (L0, U1, P1, L1, ..., U_end), so StartsJson lists the chain's starts per job.
+core::StatusOr<BenchmarkProblem> CompileRobotInstance(const core::StatusOr<core::RobotProblem>& robot_problem,
+                                                      const std::string& path, core::Time* robot_lower_bound) {
+  if (!robot_problem.ok()) return core::Status::Error(path + ": " + robot_problem.status().message());
+  core::StatusOr<core::RobotModel> robot = core::CompileRobotProblem(*robot_problem);
+  if (!robot.ok()) return core::Status::Error(path + ": " + robot.status().message());
+  *robot_lower_bound = core::CalcRobotLowerBound(*robot_problem, *robot);
+  BenchmarkProblem problem;
+  problem.name = robot_problem->name;
+  problem.format = BenchmarkFormat::kJobShop;  // for StartsJson: starts per job
+  problem.model = std::move(robot->model);
+  problem.job_operations = std::move(robot->job_activities);
+  return problem;
+}
+
+// Loads `path` in the flags' format. For robot formats, `robot_lower_bound` gets
+// CalcRobotLowerBound (else 0).
+core::StatusOr<BenchmarkProblem> LoadInstance(const std::string& path, const SolveFlags& flags,
+                                              core::Time* robot_lower_bound) {
+  *robot_lower_bound = 0;
+  if (flags.format_name == kScenarioFormat) {
+    core::StatusOr<proto::Scenario> scenario = proto::LoadScenarioFile(path);
+    if (!scenario.ok()) return scenario.status();
+    return CompileRobotInstance(proto::MakeRobotProblem(*scenario), path, robot_lower_bound);
+  }
+  if (flags.format_name == kFmsFormat) {
+    if (path.find('+') == std::string::npos) {
+      return core::Status::Error("'" + path +
+                                 "': an fms instance is a job set and a layout joined by '+', e.g. "
+                                 "dir/Jobset01.txt+Layout1.txt");
+    }
+    const auto [jobset, layout] = SplitFmsPair(path);
+    return CompileRobotInstance(core::ReadBilgeUlusoy(jobset.string(), layout.string()), path,
+                                robot_lower_bound);
+  }
+  return LoadBenchmarkProblem(path, flags.format);
+}
+
 int RunSolve(const SolveFlags& flags) {
-  core::StatusOr<BenchmarkProblem> problem = LoadBenchmarkProblem(flags.path, flags.format);
+  core::Time robot_lower_bound = 0;
+  core::StatusOr<BenchmarkProblem> problem = LoadInstance(flags.path, flags, &robot_lower_bound);
   if (!problem.ok()) {
     std::cerr << "roverloop solve: " << problem.status().message() << "\n";
     return 1;
   }
   const core::Model& model = problem->model;
-  const core::SolveResult result = core::Solve(model, MakeOptions(flags));
+  core::SolveResult result = core::Solve(model, MakeOptions(flags));
+  // Both bounds hold; the robot one sees travel, facilities and energy together.
+  result.lower_bound = std::max(result.lower_bound, robot_lower_bound);
   std::optional<core::ValidationReport> report;
   if (result.found) report = core::ValidateSchedule(model, result.schedule);
   const bool valid = report && report->valid;
@@ -81,7 +149,7 @@ int RunSolve(const SolveFlags& flags) {
   if (flags.json) {
     nlohmann::ordered_json out;
     out["instance"] = problem->name;
-    out["format"] = FormatName(flags.format);
+    out["format"] = flags.format_name;
     out["makespan"] = result.found ? nlohmann::ordered_json(result.schedule.makespan) : nlohmann::ordered_json();
     out["valid"] = valid;
     out["starts"] = result.found ? StartsJson(*problem, result.schedule) : nlohmann::json::array();
@@ -98,7 +166,7 @@ int RunSolve(const SolveFlags& flags) {
     }
     std::cout << out.dump(2) << "\n";
   } else {
-    std::cout << problem->name << "  (" << FormatName(flags.format) << ": "
+    std::cout << problem->name << "  (" << flags.format_name << ": "
               << model.activities.size() << " activities, " << model.unary_resources.size()
               << " unary and " << model.cumulative_resources.size()
               << " cumulative resources)\n";
@@ -139,6 +207,10 @@ struct BestKnownTable {
   fs::path folder;
   std::map<std::string, BestKnown> rows;
 
+  const BestKnown* FindKey(const std::string& key) const {
+    auto it = rows.find(key);
+    return it == rows.end() ? nullptr : &it->second;
+  }
   const BestKnown* Find(const fs::path& instance) const {
     const std::string relative = fs::relative(instance, folder).generic_string();
     for (const std::string& key : {relative, instance.filename().string(), instance.stem().string()}) {
@@ -204,10 +276,14 @@ bool NaturalLess(const std::string& a, const std::string& b) {
 struct BenchRow {
   std::string instance;
   const BestKnown* known = nullptr;
+  core::Time lower_bound = 0;
+  std::optional<int64_t> first_makespan;
   std::optional<int64_t> makespan;
   bool valid = false;
   double seconds_to_best = 0.0;
   std::string error;
+  /// Why the solver stopped (SolveResult::message), shown when there is no schedule.
+  std::string stopped;
 };
 
 std::string KnownText(const BestKnown* known) {
@@ -226,6 +302,77 @@ std::optional<double> Gap(const BenchRow& row) {
          static_cast<double>(*row.known->upper);
 }
 
+// The robot formats' table: per instance the lower bound, one ESTA pass and the
+// result at the time limit, both as ratios to the bound; then the mean ratios and the
+// counts. Returns the command's exit code (2 when a schedule is invalid or a file
+// unreadable).
+int PrintLowerBoundTable(const std::vector<BenchRow>& rows, const std::string& csv_path) {
+  auto ratio = [](std::optional<int64_t> value, core::Time bound) -> std::optional<double> {
+    if (!value || bound <= 0) return std::nullopt;
+    return static_cast<double>(*value) / static_cast<double>(bound);
+  };
+  auto text = [](std::optional<double> value) {
+    if (!value) return std::string("-");
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.3f", *value);
+    return std::string(buffer);
+  };
+  std::printf("%-28s %8s %8s %8s %8s %8s %10s %6s\n", "instance", "LB", "ESTA", "ours", "ESTA/LB",
+              "ours/LB", "to best s", "valid");
+  std::ofstream csv(csv_path);
+  csv << "instance,lower_bound,esta,ours,esta_over_lb,ours_over_lb,seconds_to_best,valid\n";
+  double esta_sum = 0.0, ours_sum = 0.0, worst = 0.0;
+  int ratios = 0, found = 0, valid = 0, errors = 0, at_bound = 0, improved = 0;
+  for (const BenchRow& row : rows) {
+    if (!row.error.empty()) {
+      // Every line of the message indented under its row (validation lists them all).
+      std::string indented = row.error;
+      for (size_t at = indented.find('\n'); at != std::string::npos; at = indented.find('\n', at + 1)) {
+        indented.insert(at + 1, "    ");
+      }
+      std::printf("%-28s %8s %8s %8s %8s %8s %10s %6s\n    %s\n", row.instance.c_str(), "-", "-", "-", "-", "-",
+                  "-", "error", indented.c_str());
+      csv << row.instance << ",,,,,,,error\n";
+      ++errors;
+      continue;
+    }
+    const std::optional<double> esta = ratio(row.first_makespan, row.lower_bound);
+    const std::optional<double> ours = ratio(row.makespan, row.lower_bound);
+    const std::string esta_text = row.first_makespan ? std::to_string(*row.first_makespan) : "-";
+    const std::string ours_text = row.makespan ? std::to_string(*row.makespan) : "-";
+    const std::string seconds = row.makespan ? FormatSeconds(row.seconds_to_best) : "-";
+    const char* valid_text = row.valid ? "yes" : (row.makespan ? "NO" : "-");
+    std::printf("%-28s %8lld %8s %8s %8s %8s %10s %6s\n", row.instance.c_str(),
+                static_cast<long long>(row.lower_bound), esta_text.c_str(), ours_text.c_str(),
+                text(esta).c_str(), text(ours).c_str(), seconds.c_str(), valid_text);
+    if (!row.makespan) std::printf("    %s\n", row.stopped.c_str());
+    csv << row.instance << "," << row.lower_bound << "," << (row.first_makespan ? esta_text : "") << ","
+        << (row.makespan ? ours_text : "") << "," << (esta ? text(esta) : "") << ","
+        << (ours ? text(ours) : "") << "," << (row.makespan ? seconds : "") << ","
+        << (row.valid ? "yes" : "no") << "\n";
+    found += row.makespan.has_value();
+    valid += row.valid;
+    if (row.makespan && row.first_makespan) improved += *row.makespan < *row.first_makespan;
+    if (row.makespan) at_bound += *row.makespan <= row.lower_bound;
+    if (esta && ours && row.valid) {
+      esta_sum += *esta;
+      ours_sum += *ours;
+      worst = std::max(worst, *ours);
+      ++ratios;
+    }
+  }
+  std::printf("\n%zu instances: %d with a schedule, %d valid", rows.size(), found, valid);
+  if (errors > 0) std::printf(", %d unreadable", errors);
+  std::printf("\n");
+  if (ratios > 0) {
+    std::printf("mean ESTA/LB %.3f, mean ours/LB %.3f (worst %.3f) over %d valid; improved on ESTA: %d; "
+                "at the lower bound: %d\n",
+                esta_sum / ratios, ours_sum / ratios, worst, ratios, improved, at_bound);
+  }
+  std::printf("csv: %s\n", csv_path.c_str());
+  return valid == found && errors == 0 ? 0 : 2;
+}
+
 int RunBench(const SolveFlags& flags) {
   const fs::path dir(flags.path);
   std::error_code error;
@@ -234,39 +381,75 @@ int RunBench(const SolveFlags& flags) {
               << "' is not a folder: give a folder of instances, e.g. ../shared/benchmarks/jsp\n";
     return 1;
   }
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::recursive_directory_iterator(dir, error)) {
-    if (entry.is_regular_file() && LooksLikeInstance(entry.path().string(), flags.format)) {
-      files.push_back(entry.path());
+  // The instances: (name in the table, what LoadInstance reads), in natural order.
+  std::vector<std::pair<std::string, std::string>> items;
+  const std::optional<BestKnownTable> table = ReadBestKnown(dir);
+  if (flags.format_name == kFmsFormat) {
+    // Every job set with every layout of the folder, named "Jobset01+Layout1".
+    std::vector<fs::path> jobsets, layouts;
+    for (const auto& entry : fs::directory_iterator(dir, error)) {
+      const std::string name = entry.path().filename().string();
+      if (!entry.is_regular_file() || entry.path().extension() != ".txt") continue;
+      if (name.rfind("Jobset", 0) == 0) jobsets.push_back(entry.path());
+      if (name.rfind("Layout", 0) == 0) layouts.push_back(entry.path());
+    }
+    auto natural = [](const fs::path& a, const fs::path& b) {
+      return NaturalLess(a.generic_string(), b.generic_string());
+    };
+    std::sort(jobsets.begin(), jobsets.end(), natural);
+    std::sort(layouts.begin(), layouts.end(), natural);
+    for (const fs::path& jobset : jobsets) {
+      for (const fs::path& layout : layouts) {
+        items.emplace_back(jobset.stem().string() + "+" + layout.stem().string(),
+                           jobset.string() + "+" + layout.string());
+      }
+    }
+  } else {
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::recursive_directory_iterator(dir, error)) {
+      const bool wanted = flags.format_name == kScenarioFormat
+                              ? entry.path().extension() == ".textproto"
+                              : LooksLikeInstance(entry.path().string(), flags.format);
+      if (entry.is_regular_file() && wanted) files.push_back(entry.path());
+    }
+    std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) {
+      return NaturalLess(a.generic_string(), b.generic_string());
+    });
+    for (const fs::path& file : files) {
+      items.emplace_back(table ? fs::relative(file, table->folder).generic_string()
+                               : fs::relative(file, dir).generic_string(),
+                         file.string());
     }
   }
-  std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) {
-    return NaturalLess(a.generic_string(), b.generic_string());
-  });
-  if (files.empty()) {
-    std::cerr << "roverloop bench: no " << FormatName(flags.format) << " instance in '"
-              << flags.path << "'\n";
+  if (items.empty()) {
+    std::cerr << "roverloop bench: no " << flags.format_name << " instance in '" << flags.path << "'\n";
     return 1;
   }
-  const std::optional<BestKnownTable> table = ReadBestKnown(dir);
-  if (!table) std::cerr << "roverloop bench: no BEST_KNOWN.tsv in or above '" << flags.path
-                        << "': gaps are not computed\n";
+  if (!table && !IsRobotFormat(flags)) {
+    std::cerr << "roverloop bench: no BEST_KNOWN.tsv in or above '" << flags.path
+              << "': gaps are not computed\n";
+  }
 
   const bool tty = isatty(STDERR_FILENO);
   std::vector<BenchRow> rows;
-  for (size_t i = 0; i < files.size(); ++i) {
+  for (size_t i = 0; i < items.size(); ++i) {
     BenchRow row;
-    row.instance = table ? fs::relative(files[i], table->folder).generic_string()
-                         : fs::relative(files[i], dir).generic_string();
-    if (table) row.known = table->Find(files[i]);
-    std::cerr << (tty ? "\r\033[K" : "") << "[" << (i + 1) << "/" << files.size() << "] "
+    row.instance = items[i].first;
+    if (table) {
+      row.known = flags.format_name == kFmsFormat ? table->FindKey(row.instance) : table->Find(items[i].second);
+    }
+    std::cerr << (tty ? "\r\033[K" : "") << "[" << (i + 1) << "/" << items.size() << "] "
               << row.instance << " ..." << (tty ? "" : "\n") << std::flush;
-    core::StatusOr<BenchmarkProblem> problem = LoadBenchmarkProblem(files[i].string(), flags.format);
+    core::Time robot_lower_bound = 0;
+    core::StatusOr<BenchmarkProblem> problem = LoadInstance(items[i].second, flags, &robot_lower_bound);
     if (!problem.ok()) {
       row.error = problem.status().message();
     } else {
       const core::SolveResult result = core::Solve(problem->model, MakeOptions(flags));
+      row.lower_bound = std::max(result.lower_bound, robot_lower_bound);
+      row.stopped = result.message;
       if (result.found) {
+        row.first_makespan = result.first_makespan;
         row.makespan = result.schedule.makespan;
         row.valid = core::ValidateSchedule(problem->model, result.schedule).valid;
         row.seconds_to_best = result.seconds_to_best;
@@ -275,14 +458,15 @@ int RunBench(const SolveFlags& flags) {
     rows.push_back(row);
   }
   if (tty) std::cerr << "\r\033[K";
+  const std::string csv_path =
+      flags.csv.empty() ? "bench-" + flags.format_name + "-" +
+                              fs::absolute(dir).lexically_normal().filename().string() + ".csv"
+                        : flags.csv;
+  if (IsRobotFormat(flags)) return PrintLowerBoundTable(rows, csv_path);
 
   // The table, then the summary; the same rows go to the CSV file.
   std::printf("%-22s %12s %10s %8s %10s %6s\n", "instance", "best known", "ours", "gap %",
               "to best s", "valid");
-  std::string csv_path = flags.csv.empty()
-                             ? "bench-" + std::string(FormatName(flags.format)) + "-" +
-                                   fs::absolute(dir).lexically_normal().filename().string() + ".csv"
-                             : flags.csv;
   std::ofstream csv(csv_path);
   csv << "instance,best_known,ours,gap_percent,seconds_to_best,valid\n";
   double gap_sum = 0.0, gap_max = 0.0;
@@ -341,7 +525,9 @@ int RunBench(const SolveFlags& flags) {
 void AddSolveCommands(CLI::App& app) {
   auto flags = std::make_shared<SolveFlags>();
   CLI::App* solve = app.add_subcommand("solve", "Solve one benchmark file for minimum makespan");
-  solve->add_option("FILE", flags->path, "Instance file")->required();
+  solve->add_option("FILE", flags->path,
+                    "Instance file (fms: JOBSET+LAYOUT, e.g. dir/Jobset01.txt+Layout1.txt)")
+      ->required();
   AddSearchFlags(*solve, *flags);
   solve->add_flag("--json", flags->json, "Print one JSON object");
   solve->callback([flags] { throw CLI::RuntimeError(RunSolve(*flags)); });

@@ -210,6 +210,33 @@ int64_t CalcLeastWalk(const Matrix& closure, int start, std::vector<int> sites) 
   return std::max(tree, entries);
 }
 
+// One carried leg: loaded at site `from`, unloaded at site `to`.
+struct Leg {
+  int from = 0;
+  int to = 0;
+};
+
+// With capacity 1, a lower bound on the cost, under `closure`, of the arm's walk, over
+// `legs` whose holds [start(L), end(U)) cannot be empty: between such a leg's load and
+// its unload the arm does no load or unload of another such leg (it would hold a second
+// unit of capacity), so the walk splits into depot -> L1, L1 -> U1, U1 -> L2, ...: each
+// leg's trip from -> to is driven loaded, and each leg's load is entered from `start`
+// (the first) or from the unload site of another leg. Activities of legs left out
+// (empty holds) only make detours, which the triangle inequality of `closure` covers.
+int64_t CalcCapacityOneWalk(const Matrix& closure, int start, const std::vector<Leg>& legs) {
+  int64_t cost = 0;
+  for (size_t l = 0; l < legs.size(); ++l) {
+    const size_t from = static_cast<size_t>(legs[l].from);
+    cost += closure[from][static_cast<size_t>(legs[l].to)];
+    int64_t entry = closure[static_cast<size_t>(start)][from];
+    for (size_t k = 0; k < legs.size(); ++k) {
+      if (k != l) entry = std::min(entry, closure[static_cast<size_t>(legs[k].to)][from]);
+    }
+    cost += entry;
+  }
+  return cost;
+}
+
 }  // namespace
 
 Time CalcRobotLowerBound(const RobotProblem& problem, const RobotModel& robot) {
@@ -223,6 +250,7 @@ Time CalcRobotLowerBound(const RobotProblem& problem, const RobotModel& robot) {
   // Per rover: arm work, arm sites, fixed energy; per facility: work, least head, least tail.
   std::vector<Time> arm_work(num_rovers, 0);
   std::vector<std::vector<int>> arm_sites(num_rovers);
+  std::vector<std::vector<Leg>> legs(num_rovers);
   std::vector<int64_t> fixed_energy(num_rovers, 0);
   std::vector<bool> has_jobs(num_rovers, false);
   constexpr Time kInfinity = std::numeric_limits<Time>::max();
@@ -246,6 +274,7 @@ Time CalcRobotLowerBound(const RobotProblem& problem, const RobotModel& robot) {
       const RobotActivity& info = robot.activities[static_cast<size_t>(chain[k])];
       if (info.kind != RobotActivityKind::kProcess) {
         if (last_site >= 0) t += travel[r][static_cast<size_t>(last_site)][static_cast<size_t>(info.site)];
+        if (info.kind == RobotActivityKind::kUnload) legs[r].push_back({last_site, info.site});
         last_site = info.site;
         arm_work[r] += model.activities[static_cast<size_t>(chain[k])].duration;
         arm_sites[r].push_back(info.site);
@@ -273,11 +302,29 @@ Time CalcRobotLowerBound(const RobotProblem& problem, const RobotModel& robot) {
   for (size_t r = 0; r < num_rovers; ++r) {
     if (!has_jobs[r]) continue;
     const RoverSpec& rover = problem.rovers[r];
-    bound = std::max(bound, arm_work[r] + CalcLeastWalk(travel[r], rover.depot, arm_sites[r]));  // (b)
+    // The capacity-1 walk needs legs that hold capacity for a positive time, in an
+    // unambiguous order: with a load or unload duration every hold lasts; without, a
+    // leg lasts when its trip does, and ties at one instant are harmless only when every
+    // trip between distinct sites takes time.
+    const bool timed = rover.load_duration > 0 || rover.unload_duration > 0;
+    bool distinct_sites_apart = true;
+    for (size_t a = 0; a < travel[r].size(); ++a) {
+      for (size_t b = 0; b < travel[r].size(); ++b) distinct_sites_apart = distinct_sites_apart && (a == b || travel[r][a][b] > 0);
+    }
+    std::vector<Leg> lasting;
+    for (const Leg& leg : legs[r]) {
+      if (timed || travel[r][static_cast<size_t>(leg.from)][static_cast<size_t>(leg.to)] > 0) lasting.push_back(leg);
+    }
+    const bool capacity_one = rover.capacity == 1 && (timed || distinct_sites_apart);
+    auto least_walk = [&](const Matrix& closure) {
+      const int64_t walk = CalcLeastWalk(closure, rover.depot, arm_sites[r]);
+      return capacity_one ? std::max(walk, CalcCapacityOneWalk(closure, rover.depot, lasting)) : walk;
+    };
+    bound = std::max(bound, arm_work[r] + least_walk(travel[r]));  // (b)
     // (d): at the last consumption t_last, floor <= initial + rate * t_last - consumed,
     // since the ceiling only loses energy; the last arm activity (an unload) starts at
     // or after t_last.
-    const int64_t consumed = fixed_energy[r] + CalcLeastWalk(energy[r], rover.depot, arm_sites[r]);
+    const int64_t consumed = fixed_energy[r] + least_walk(energy[r]);
     const int64_t missing = consumed - (rover.initial_level - rover.floor());
     if (missing > 0 && rover.charge_rate > 0) {
       const Time wait = (missing + rover.charge_rate - 1) / rover.charge_rate;

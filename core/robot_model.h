@@ -62,7 +62,8 @@ StatusOr<RobotModel> CompileRobotProblem(const RobotProblem& problem,
 ///  (a) per job, its chain: the trip from its rover's depot to the origin, then every
 ///      load, unload, processing time and trip in order;
 ///  (b) per rover, its arm's total load and unload time plus the least travel of any
-///      walk from its depot through the sites of its arm activities;
+///      walk from its depot through the sites of its arm activities (with capacity 1,
+///      also: every leg driven loaded, plus the least empty trip into each leg's load);
 ///  (c) per facility, the least head (time to bring any of its items there) plus its
 ///      total processing plus the least tail (time to take any item on and finish);
 ///  (d) per rover, energy: what it must at least consume (loads, unloads and the least

@@ -81,12 +81,33 @@ TEST(RobotLowerBoundArm, ArmWorkPlusLeastWalk) {
   RobotProblem problem = MakeStoreAndTwoFacilities();
   for (int k = 0; k < 2; ++k) AddJob(problem, 1, {{0, 1}}, 1);
   for (int k = 0; k < 2; ++k) AddJob(problem, 1, {{1, 1}}, 1);
+  problem.rovers[0].capacity = 2;
   // 16 arm activities of 5, and a walk from 0 through 10, 30 and -20 of at least 50
   // (the spanning tree of the line); the longest chain is 10+5+30+5+1+5+30+5 = 91.
   EXPECT_EQ(LowerBound(problem), 16 * 5 + 50);
-  const Time makespan = SolvedMakespan(problem);
+  Time makespan = SolvedMakespan(problem);
   ASSERT_GT(makespan, 0);
   EXPECT_GE(makespan, 130);
+  // With capacity 1 every leg is driven loaded: 2 x (20 + 20) + 2 x (30 + 30).
+  problem.rovers[0].capacity = 1;
+  EXPECT_EQ(LowerBound(problem), 16 * 5 + 200);
+  makespan = SolvedMakespan(problem);
+  ASSERT_GT(makespan, 0);
+  EXPECT_GE(makespan, 280);
+}
+
+TEST(RobotLowerBoundArm, CapacityOneDrivesEveryLegLoaded) {
+  RobotProblem problem = MakeStoreAndTwoFacilities();
+  for (int k = 0; k < 2; ++k) AddJob(problem, 1, {{0, 1}}, 1);
+  // 8 arm activities of 5, and 4 legs of 20 each driven alone; the spanning tree
+  // alone would give 40 + 30.
+  EXPECT_EQ(LowerBound(problem), 8 * 5 + 4 * 20);
+  problem.rovers[0].capacity = 2;
+  EXPECT_EQ(LowerBound(problem), 8 * 5 + 30 + 2);  // facility f30: head 40 + 2 + tail 30
+  problem.rovers[0].capacity = 1;
+  const Time makespan = SolvedMakespan(problem);
+  ASSERT_GT(makespan, 0);
+  EXPECT_GE(makespan, 120);
 }
 
 TEST(RobotLowerBoundFacility, HeadPlusWorkPlusTail) {
@@ -106,6 +127,7 @@ TEST(RobotLowerBoundEnergy, RechargeDominates) {
   rover.energy_per_load = 100;
   rover.energy_per_unload = 100;
   problem.transport_energy[0] = MakeLineProblem({0, 10, 30, -20}, 1).transport_energy[0];
+  rover.capacity = 2;  // the walk bound is then the spanning tree, as counted below
   rover.battery_capacity = 200;
   rover.initial_level = 200;
   rover.charge_rate = 1;
