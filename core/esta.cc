@@ -278,6 +278,30 @@ bool CumulativeDeadEnd(const PartialOrderSchedule& pos, McsSampling sampling, Sc
     }
     if (!feasible) return true;
   }
+  // Uses that must overlap in every schedule (neither can end before the other
+  // starts) before they do in the earliest-start one: intervals that pairwise overlap
+  // share a point (Helly), so a pair or a triangle of them over the capacity is a dead
+  // end already.
+  for (const CumulativeResource& r : model.cumulative_resources) {
+    const size_t n = r.uses.size();
+    auto must_overlap = [&](size_t a, size_t b) {
+      const ResourceUse& x = r.uses[a];
+      const ResourceUse& y = r.uses[b];
+      return pos.ub(y.from) - pos.lb(x.to) < 0 && pos.ub(x.from) - pos.lb(y.to) < 0;
+    };
+    for (size_t a = 0; a < n; ++a) {
+      for (size_t b = a + 1; b < n; ++b) {
+        if (r.uses[a].amount + r.uses[b].amount <= 0 || !must_overlap(a, b)) continue;
+        const int64_t pair = r.uses[a].amount + r.uses[b].amount;
+        if (pair > r.capacity) return true;
+        for (size_t c = b + 1; c < n; ++c) {
+          if (pair + r.uses[c].amount > r.capacity && must_overlap(a, c) && must_overlap(b, c)) {
+            return true;
+          }
+        }
+      }
+    }
+  }
   return false;
 }
 
@@ -294,6 +318,53 @@ std::vector<std::vector<Time>> CalcLargestSetups(const Model& model) {
     }
   }
   return largest;
+}
+
+// For each time point, the uses of cumulative resources that begin or end at it.
+struct AnchoredUse {
+  const CumulativeResource* resource;
+  const ResourceUse* use;
+};
+std::vector<std::vector<AnchoredUse>> CalcAnchoredUses(const Model& model) {
+  std::vector<std::vector<AnchoredUse>> anchored(static_cast<size_t>(model.num_points()));
+  for (const CumulativeResource& r : model.cumulative_resources) {
+    for (const ResourceUse& use : r.uses) {
+      anchored[static_cast<size_t>(use.from)].push_back({&r, &use});
+      if (use.to != use.from) anchored[static_cast<size_t>(use.to)].push_back({&r, &use});
+    }
+  }
+  return anchored;
+}
+
+// Ordering x before y on a unary resource also orders two uses that x and y anchor
+// and that cannot overlap (their amounts exceed the capacity): the use at y cannot end
+// before the one at x starts without x and y overlapping (but for zero durations).
+// Posting that use precedence at once keeps the arm from crossing carried legs
+// (the seed paper's crossed orderings, Fig. 5). `posted` holds the index of the order
+// itself; the use precedences join its group (IFLAT retracts them with it) and are
+// appended. False when one cannot be posted.
+bool PostImpliedUseOrders(PartialOrderSchedule& pos, const Precedence& order,
+                          const std::vector<std::vector<AnchoredUse>>& anchored,
+                          std::vector<int>& posted) {
+  const ActivityId x = ActivityOf(order.from);
+  const ActivityId y = ActivityOf(order.to);
+  for (PointId px : {StartOf(x), EndOf(x)}) {
+    for (const AnchoredUse& a : anchored[static_cast<size_t>(px)]) {
+      for (PointId py : {StartOf(y), EndOf(y)}) {
+        for (const AnchoredUse& b : anchored[static_cast<size_t>(py)]) {
+          if (a.resource != b.resource || a.use == b.use ||
+              a.use->amount + b.use->amount <= a.resource->capacity) {
+            continue;
+          }
+          // Already entailed: nothing to post.
+          if (pos.lb(b.use->from) >= pos.ub(a.use->to)) continue;
+          if (!pos.Post({a.use->to, b.use->from, 0}, posted.front())) return false;
+          posted.push_back(pos.num_posted() - 1);
+        }
+      }
+    }
+  }
+  return true;
 }
 
 const std::string& ResourceName(const Model& model, int resource) {
@@ -327,6 +398,9 @@ EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, P
   ROVERLOOP_CHECK(options.randomization <= 0.0 || prng != nullptr);
   const Model& model = schedule.model();
   const bool lookahead = !model.cumulative_resources.empty() && !model.unary_resources.empty();
+  const std::vector<std::vector<AnchoredUse>> anchored =
+      lookahead ? CalcAnchoredUses(model) : std::vector<std::vector<AnchoredUse>>();
+  std::vector<int> implied;
   const std::vector<std::vector<Time>> largest_setups = CalcLargestSetups(model);
   Scratch scratch;
   ConflictSet conflicts;
@@ -377,11 +451,14 @@ EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, P
     bool capacity_dead_end = false;
     for (const auto& [negative_slack, o] : ranked) {
       if (!schedule.Post(conflicts.options[o])) continue;
-      if (check_capacity && CumulativeDeadEnd(schedule, options.sampling, scratch, probe)) {
-        const int last = schedule.num_posted() - 1;
-        schedule.Retract(std::span<const int>(&last, 1));
-        capacity_dead_end = true;
-        continue;
+      if (check_capacity) {
+        implied.assign(1, schedule.num_posted() - 1);
+        if (!PostImpliedUseOrders(schedule, conflicts.options[o], anchored, implied) ||
+            CumulativeDeadEnd(schedule, options.sampling, scratch, probe)) {
+          schedule.Retract(implied);
+          capacity_dead_end = true;
+          continue;
+        }
       }
       posted = true;
       break;

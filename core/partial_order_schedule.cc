@@ -27,7 +27,7 @@ StatusOr<PartialOrderSchedule> PartialOrderSchedule::Make(const Model& model) {
   return PartialOrderSchedule(&model, std::move(network));
 }
 
-bool PartialOrderSchedule::Post(const Precedence& precedence) {
+bool PartialOrderSchedule::Post(const Precedence& precedence, int with) {
   ROVERLOOP_CHECK(precedence.from != precedence.to);
   const EdgeId edge = network_.Post(precedence.to, precedence.from, -precedence.lag);
   if (edge == kNoEdge) return false;
@@ -35,7 +35,8 @@ bool PartialOrderSchedule::Post(const Precedence& precedence) {
     posted_of_edge_.resize(static_cast<size_t>(edge) + 1, -1);
   }
   posted_of_edge_[edge] = static_cast<int>(posted_.size());
-  posted_.push_back({precedence, edge});
+  ROVERLOOP_CHECK(with < num_posted());
+  posted_.push_back({precedence, edge, with >= 0 ? posted_[static_cast<size_t>(with)].group : next_group_++});
   return true;
 }
 
@@ -43,9 +44,18 @@ void PartialOrderSchedule::Retract(std::span<const int> indices) {
   if (indices.empty()) return;
   std::vector<EdgeId> edges;
   std::vector<uint8_t> gone(posted_.size(), 0);
+  std::vector<int64_t> groups;
   for (int i : indices) {
     ROVERLOOP_CHECK(i >= 0 && i < num_posted() && !gone[i]);
     gone[i] = 1;
+    groups.push_back(posted_[i].group);
+  }
+  std::sort(groups.begin(), groups.end());
+  for (size_t i = 0; i < posted_.size(); ++i) {
+    if (std::binary_search(groups.begin(), groups.end(), posted_[i].group)) gone[i] = 1;
+  }
+  for (size_t i = 0; i < posted_.size(); ++i) {
+    if (!gone[i]) continue;
     edges.push_back(posted_[i].edge);
     posted_of_edge_[posted_[i].edge] = -1;
   }

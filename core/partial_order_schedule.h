@@ -30,14 +30,16 @@ class PartialOrderSchedule {
   const TemporalNetwork& network() const { return network_; }
 
   /// Posts a solver precedence. Returns false (and changes nothing) when it would make
-  /// the network inconsistent.
-  bool Post(const Precedence& precedence);
+  /// the network inconsistent. `with`, an index into posted(), joins it to that
+  /// precedence's group: precedences posted together as one decision are retracted
+  /// together (-1: a group of its own).
+  bool Post(const Precedence& precedence, int with = -1);
   /// Lowers the horizon (TemporalNetwork::TightenHorizon); false when it cannot be met.
   bool TightenHorizon(Time horizon) { return network_.TightenHorizon(horizon); }
   int num_posted() const { return static_cast<int>(posted_.size()); }
   const Precedence& posted(int i) const { return posted_[i].precedence; }
-  /// Retracts the solver precedences at `indices` (into posted()); the others keep
-  /// their relative order.
+  /// Retracts the solver precedences at `indices` (into posted()) and every other one
+  /// of their groups; the others keep their relative order.
   void Retract(std::span<const int> indices);
 
   /// Earliest time of a point / of an activity's start and end.
@@ -57,6 +59,7 @@ class PartialOrderSchedule {
   struct Posted {
     Precedence precedence;
     EdgeId edge = kNoEdge;
+    int64_t group = 0;
   };
   PartialOrderSchedule(const Model* model, TemporalNetwork network)
       : model_(model), network_(std::move(network)) {}
@@ -65,6 +68,7 @@ class PartialOrderSchedule {
   TemporalNetwork network_;
   std::vector<Posted> posted_;
   std::vector<int> posted_of_edge_;  // EdgeId -> index in posted_, or -1
+  int64_t next_group_ = 0;
 };
 
 }  // namespace roverloop::core

@@ -714,12 +714,10 @@ TEST(RobotSolve, InterleavesTwoJobsWithCapacityOne) {
 // Three jobs through one facility with capacity 1 (sites s0 (10, 4) with f0, s1 (6, 2),
 // s2 (10, 1), s3 (9, 3) the depot, s4 (3, 5); speed 2, loads 1, unloads 2; J0 s2 -> f0
 // (5) -> s2, J1 s2 -> f0 (4) -> s3, J2 s4 -> f0 (6) -> s0; optimum 36, random seed
-// DeriveSeed(2024, 510)). Serial service is always feasible, but the deterministic
-// ESTA pass dead-ends ("every precedence that would resolve a conflict on 'capacity
-// r0' makes the temporal network inconsistent"): arm orderings that cross two carried
-// legs are posted before their legs overlap in the earliest-start profile, where the
-// capacity lookahead cannot see them. IFLAT's randomized restarts recover (Solve with
-// the default 200 attempts finds a schedule); this test pins the deterministic pass.
+// DeriveSeed(2024, 510)). Serial service is always feasible, and the deterministic ESTA
+// pass must find it: an arm ordering between two activities that anchor carried legs
+// which cannot overlap orders the legs at once (the crossed-ordering check), so the
+// pass never walks into a capacity dead end here.
 TEST(RobotSolve, DeterministicEstaServesThreeJobsThroughOneFacilityWithCapacityOne) {
   RoverSpec rover = MakeAmpleRover(3, 1);
   rover.speed = 2.0;
@@ -739,10 +737,7 @@ TEST(RobotSolve, DeterministicEstaServesThreeJobsThroughOneFacilityWithCapacityO
 
   options.iflat.initial_attempts = 0;
   const SolveResult deterministic = Solve(robot.model, options);
-  if (!deterministic.found) {
-    GTEST_SKIP() << "known bug: the deterministic ESTA pass dead-ends on a feasible instance: "
-                 << deterministic.message;
-  }
+  ASSERT_TRUE(deterministic.found) << deterministic.message;
   EXPECT_TRUE(ValidateSchedule(robot.model, deterministic.schedule).valid);
 }
 
@@ -1097,6 +1092,7 @@ TEST(RobotSolveRandom, EverySolutionIsValidOnAThousandSeededProblems) {
     SolverOptions options;
     options.seed = n + 1;
     options.iflat.max_fail = 15;
+    options.iflat.initial_attempts = 200;
     const SolveResult result = Solve(robot.model, options);
     std::optional<Time> optimum;
     const bool small = CountArmActivities(instance.problem) <= 8;
