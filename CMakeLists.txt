@@ -37,6 +37,7 @@ add_subdirectory(core)
 add_subdirectory(proto)
 add_subdirectory(agents)
 add_subdirectory(world)
+add_subdirectory(coordinator)
 add_subdirectory(cli)
 
 if(ROVERLOOP_BUILD_TESTS)

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/plan_command.h"
+#include "cli/run_command.h"
 #include "cli/solve_command.h"
 
 int main(int argc, char** argv) {
@@ -10,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   roverloop::cli::AddSolveCommands(app);
   roverloop::cli::AddPlanCommands(app);
+  roverloop::cli::AddRunCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

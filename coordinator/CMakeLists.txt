@@ -1,0 +1,6 @@
+# roverloop_coordinator: the simulation host (world, clock, agents over a link, trace).
+file(GLOB ROVERLOOP_COORDINATOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(roverloop_coordinator ${ROVERLOOP_COORDINATOR_SOURCES})
+target_include_directories(roverloop_coordinator PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(roverloop_coordinator PUBLIC roverloop_world roverloop_agents roverloop_proto
+  PRIVATE roverloop_warnings)

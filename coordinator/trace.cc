@@ -1,0 +1,83 @@
+#include "coordinator/trace.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+
+#include <google/protobuf/io/zero_copy_stream_impl.h>
+#include <google/protobuf/util/delimited_message_util.h>
+
+namespace roverloop::coordinator {
+
+void TraceHash::Add(const proto::TraceRecord& record) {
+  const std::string bytes = record.SerializeAsString();
+  for (unsigned char c : bytes) {
+    hash_ ^= c;
+    hash_ *= 0x100000001b3ULL;
+  }
+}
+
+std::string TraceHash::hex() const {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(hash_));
+  return buffer;
+}
+
+bool TraceWriter::Write(const proto::TraceRecord& record) {
+  hash_.Add(record);
+  ++num_records_;
+  if (out_ == nullptr) return true;
+  return google::protobuf::util::SerializeDelimitedToOstream(record, out_);
+}
+
+core::StatusOr<std::vector<proto::TraceRecord>> ReadTraceFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return core::Status::Error("cannot open '" + path + "': " + std::strerror(errno));
+  }
+  google::protobuf::io::IstreamInputStream stream(&in);
+  std::vector<proto::TraceRecord> records;
+  while (true) {
+    proto::TraceRecord record;
+    bool clean_eof = false;
+    const int64_t offset = stream.ByteCount();
+    if (!google::protobuf::util::ParseDelimitedFromZeroCopyStream(&record, &stream, &clean_eof)) {
+      if (clean_eof) break;
+      return core::Status::Error(path + ": record " + std::to_string(records.size()) +
+                                 " at byte " + std::to_string(offset) +
+                                 " does not parse: the trace is truncated or not a roverloop trace");
+    }
+    records.push_back(std::move(record));
+  }
+  if (records.empty() || !records.front().has_header()) {
+    return core::Status::Error(path + ": a trace starts with a header record; this one " +
+                               (records.empty() ? "is empty" : "does not"));
+  }
+  return records;
+}
+
+std::string DescribeRecord(const proto::TraceRecord& record) {
+  switch (record.record_case()) {
+    case proto::TraceRecord::kHeader:
+      return "header (scenario '" + record.header().scenario_name() + "')";
+    case proto::TraceRecord::kCommand:
+      return "command " + proto::Command::Kind_Name(record.command().kind()) + " to " +
+             record.command().location() + " at t=" + std::to_string(record.command().time()) +
+             " (rover " + record.command().rover() + ")";
+    case proto::TraceRecord::kObservation:
+      return "observation at t=" + std::to_string(record.observation().time()) + " (rover " +
+             record.observation().rover() + ")";
+    case proto::TraceRecord::kEvent:
+      return "event at t=" + std::to_string(record.event().time());
+    case proto::TraceRecord::kRepair:
+      return "repair at t=" + std::to_string(record.repair().time()) + " (" + record.repair().cause() + ")";
+    case proto::TraceRecord::kFooter:
+      return "footer";
+    case proto::TraceRecord::RECORD_NOT_SET:
+      break;
+  }
+  return "empty record";
+}
+
+}  // namespace roverloop::coordinator
