@@ -211,7 +211,7 @@ class GanttWriter {
         if (trip > 0) {
           body_ << "<rect x=\"" << Number(X(static_cast<double>(free_at))) << "\" y=\""
                 << Number(y_ + kBarRowHeight - 7) << "\" width=\"" << Number(static_cast<double>(trip) * scale_)
-                << "\" height=\"4\" fill=\"#999\"" << (layer.faded ? " fill-opacity=\"0.35\"" : "")
+                << "\" height=\"4\" fill=\"#999\" stroke=\"white\" stroke-width=\"0.6\"" << (layer.faded ? " fill-opacity=\"0.35\"" : "")
                 << "><title>travel " << Escape(problem_.sites[static_cast<size_t>(site)].name) << " -&gt; "
                 << Escape(problem_.sites[static_cast<size_t>(next)].name) << " [" << free_at << ", "
                 << free_at + trip << ")</title></rect>\n";

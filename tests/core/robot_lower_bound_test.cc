@@ -152,7 +152,7 @@ TEST(RobotLowerBoundEnergy, AsymmetricTravelUsesTheCheaperDirection) {
 
 TEST(RobotLowerBoundProperty, NeverAboveAValidMakespan) {
   int solved = 0;
-  for (uint64_t seed = 1; seed <= 16; ++seed) {
+  for (uint64_t seed = 1; seed <= 24; ++seed) {
     Prng prng(Prng::DeriveSeed(seed, 7));
     std::vector<int> xs;
     const int num_facilities = static_cast<int>(prng.UniformInt(1, 3));
@@ -161,6 +161,12 @@ TEST(RobotLowerBoundProperty, NeverAboveAValidMakespan) {
     for (int f = 0; f < num_facilities; ++f) problem.facilities.push_back({"f" + std::to_string(f), 2 + f});
     RoverSpec& rover = problem.rovers[0];
     rover.capacity = static_cast<int>(prng.UniformInt(1, 2));
+    if (seed % 4 == 0) {
+      // As in the FMS data: instantaneous loads and unloads, one item at a time.
+      rover.load_duration = 0;
+      rover.unload_duration = 0;
+      rover.capacity = 1;
+    }
     rover.energy_per_load = prng.UniformInt(5, 40);
     rover.energy_per_unload = prng.UniformInt(5, 40);
     rover.battery_capacity = 300;
@@ -181,7 +187,7 @@ TEST(RobotLowerBoundProperty, NeverAboveAValidMakespan) {
     EXPECT_GT(bound, 0) << "seed " << seed;
     EXPECT_LE(bound, makespan) << "seed " << seed;
   }
-  EXPECT_GE(solved, 12);
+  EXPECT_GE(solved, 18);
 }
 
 }  // namespace
