@@ -50,6 +50,11 @@ int ReservoirIndex(const Model& model, size_t r) {
 bool IsUnary(const Model& model, int resource) {
   return static_cast<size_t>(resource) < model.unary_resources.size();
 }
+// The capacity of a cumulative resource in the shared numbering (0 for the others).
+int64_t CumulativeCapacity(const Model& model, int resource) {
+  const size_t r = static_cast<size_t>(resource) - model.unary_resources.size();
+  return r < model.cumulative_resources.size() ? model.cumulative_resources[r].capacity : 0;
+}
 
 Time Setup(const UnaryResource& r, size_t i, size_t j) {
   if (!r.has_setups()) return 0;
@@ -425,7 +430,17 @@ EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, P
         if (slack >= 0) ++feasible;
         best = std::max(best, slack);
       }
-      const Time key = feasible == 1 ? kForced : best;
+      Time key = feasible == 1 ? kForced : best;
+      // Where unary orderings anchor cumulative uses (the arm and the carried legs),
+      // conflicts of a capacity above one go first: levelled by use orderings, they
+      // keep the arm from committing to orders that cross more legs than the capacity
+      // holds, a dead end the lookahead below cannot always see (measured: 11 of 50
+      // generated robot scenarios solved without this, 50 of 50 with it). Capacity one
+      // needs no such priority: PostImpliedUseOrders settles it with each arm order.
+      if (lookahead && key != kForced && !IsUnary(model, conflicts.resource[c]) &&
+          CumulativeCapacity(model, conflicts.resource[c]) > 1) {
+        key = kForced + 1;
+      }
       if (key < chosen_key) {
         chosen_key = key;
         chosen = c;
