@@ -48,7 +48,7 @@ std::string MakePathSvg(const world::World& world, const std::string& title) {
   const double margin = 0.08 * span;
   const double size = 760.0;
   const double scale = size / (span + 2 * margin);
-  const double width = (max_x - min_x + 2 * margin) * scale;
+  const double width = (max_x - min_x + 2 * margin) * scale + 90;  // room for labels
   const double height = (max_y - min_y + 2 * margin) * scale;
   // The world's y axis points up; SVG's down.
   auto sx = [&](double x) { return (x - min_x + margin) * scale; };
@@ -106,8 +106,11 @@ std::string MakePathSvg(const world::World& world, const std::string& title) {
     svg << buf;
     x += 130;
   }
+  // A scale bar of a round length, about a fifth of the map.
   double bar = 1;
-  while (bar * 10 <= span) bar *= 10;
+  while (bar * 10 <= span / 5) bar *= 10;
+  if (bar * 5 <= span / 5) bar *= 5;
+  else if (bar * 2 <= span / 5) bar *= 2;
   std::snprintf(buf, sizeof buf,
                 "<line x1=\"%.0f\" y1=\"%.0f\" x2=\"%.0f\" y2=\"%.0f\" stroke=\"#333\" stroke-width=\"2\"/>"
                 "<text x=\"%.0f\" y=\"%.0f\">%g m</text>\n",
