@@ -47,6 +47,8 @@ int RunPlan(const PlanFlags& flags) {
   options.time_limit_s = flags.time_limit_s;
   options.iflat.max_fail = flags.max_fail;
   const core::SolveResult result = core::Solve(robot->model, options);
+  const core::Time lower_bound =
+      std::max(result.lower_bound, core::CalcRobotLowerBound(*problem, *robot));
   std::optional<core::ValidationReport> report;
   if (result.found) report = core::ValidateSchedule(robot->model, result.schedule);
   const bool valid = report && report->valid;
@@ -71,7 +73,7 @@ int RunPlan(const PlanFlags& flags) {
       for (const core::Violation& v : report->violations) out["violations"].push_back(v.message);
     }
     out["first_makespan"] = result.found ? nlohmann::ordered_json(result.first_makespan) : nlohmann::ordered_json();
-    out["lower_bound"] = result.lower_bound;
+    out["lower_bound"] = lower_bound;
     out["iterations"] = result.iterations;
     out["stopped"] = result.message;
     out["activities"] = result.found ? ActivitiesJson(*problem, *robot, result.schedule) : nlohmann::ordered_json::array();
@@ -88,7 +90,7 @@ int RunPlan(const PlanFlags& flags) {
     }
     std::cout << FormatRobotSchedule(*problem, *robot, result.schedule);
     std::cout << "makespan " << result.schedule.makespan << " (first ESTA pass "
-              << result.first_makespan << ", lower bound " << result.lower_bound << "), "
+              << result.first_makespan << ", lower bound " << lower_bound << "), "
               << result.iterations << " IFLAT iterations\n";
     std::cout << "valid    " << (valid ? "yes" : "NO") << "\n";
     if (report) {
