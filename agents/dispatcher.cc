@@ -115,8 +115,11 @@ std::vector<proto::Command> Dispatcher::Dispatch(const proto::Observation& obser
   for (ActivityId a : arm_) {
     if (monitor_->facts(a).started && !end_sent_[static_cast<size_t>(a)]) return commands;
   }
-  const ActivityId next = NextArmActivity(schedule);
-  committed_ = -1;
+  // Once the rover has driven towards an arm activity it stays committed to it until
+  // it starts: the drive it made (and its energy) is only what the model says when that
+  // activity is the next one on the arm. The model orders it first, so it is `next`.
+  if (committed_ >= 0 && monitor_->facts(committed_).started) committed_ = -1;
+  const ActivityId next = committed_ >= 0 ? committed_ : NextArmActivity(schedule);
   if (next < 0) return commands;
   const core::RobotActivity& info = robot.activities[static_cast<size_t>(next)];
   if (at_site_ != info.site) {

@@ -34,7 +34,7 @@ class Dispatcher {
                                        const core::Schedule& schedule);
 
   /// The not-yet-started arm activity the rover is committed to (driving to its site,
-  /// or its start commanded), -1 when none.
+  /// standing there waiting for its start, or its start commanded), -1 when none.
   core::ActivityId committed() const { return committed_; }
   /// True when every arm activity's end has been acknowledged (END_LOAD/END_UNLOAD).
   bool AllEnded() const;

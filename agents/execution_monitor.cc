@@ -127,7 +127,7 @@ std::string ExecutionMonitor::Apply(const proto::Event& event, const core::Sched
       const int facility = catalog_->FindFacility(b.facility());
       if (facility < 0 || b.to() <= b.from()) return "";
       const std::string text = "breakdown of facility '" + b.facility() + "' over " + Interval(b.from(), b.to());
-      ghosts_.push_back({GhostActivity::Kind::kFacility, facility, b.from(), b.to(), 0, text});
+      ghosts_.push_back({GhostActivity::Kind::kFacility, facility, b.from(), b.to(), 0, 0, text});
       return text;
     }
     case proto::Event::kCapacityLoss: {
@@ -135,7 +135,7 @@ std::string ExecutionMonitor::Apply(const proto::Event& event, const core::Sched
       if (c.rover() != rover_name_ || c.amount() <= 0 || c.to() <= c.from()) return "";
       const std::string text = "capacity loss of " + std::to_string(c.amount()) + " over " +
                                Interval(c.from(), c.to());
-      ghosts_.push_back({GhostActivity::Kind::kCapacity, -1, c.from(), c.to(), c.amount(), text});
+      ghosts_.push_back({GhostActivity::Kind::kCapacity, -1, c.from(), c.to(), c.amount(), 0, text});
       return text;
     }
     case proto::Event::kEnergyLoss: {
@@ -153,7 +153,14 @@ std::string ExecutionMonitor::Apply(const proto::Event& event, const core::Sched
 }
 
 void ExecutionMonitor::AddEnergyGhost(Time at, int64_t amount, std::string name) {
-  ghosts_.push_back({GhostActivity::Kind::kEnergy, -1, at, at, amount, std::move(name)});
+  ghosts_.push_back({GhostActivity::Kind::kEnergy, -1, at, at, amount, 0, std::move(name)});
+}
+
+void ExecutionMonitor::SplitEnergyGhost(size_t ghost, int64_t deficit, Time recharged) {
+  GhostActivity& g = ghosts_[ghost];
+  if (g.kind != GhostActivity::Kind::kEnergy || deficit <= 0) return;
+  g.deficit = std::min(deficit, g.amount);
+  g.to = std::max(g.from, recharged);
 }
 
 bool ExecutionMonitor::AllDone() const {
@@ -191,6 +198,8 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
     model.activities[a].duration = duration[a];
   }
 
+  // No arm activity starts before the battery has recharged the deficit of a loss.
+  Time recharged = 0;
   for (size_t g = 0; g < ghosts_.size(); ++g) {
     // Ghost g is always activity n + g, so that kept precedences keep their meaning;
     // an absorbed or empty one holds no resource.
@@ -208,10 +217,17 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
         model.cumulative_resources[static_cast<size_t>(robot.capacity[0])].uses.push_back(
             {core::StartOf(id), core::EndOf(id), ghost.amount, ghost.name});
         break;
-      case GhostActivity::Kind::kEnergy:
-        model.reservoirs[static_cast<size_t>(robot.battery[0])].consumptions.push_back(
-            {core::StartOf(id), ghost.amount, kGhostPrefix + ghost.name});
+      case GhostActivity::Kind::kEnergy: {
+        auto& consumptions = model.reservoirs[static_cast<size_t>(robot.battery[0])].consumptions;
+        if (ghost.amount > ghost.deficit) {
+          consumptions.push_back({core::StartOf(id), ghost.amount - ghost.deficit, kGhostPrefix + ghost.name});
+        }
+        if (ghost.deficit > 0) {
+          consumptions.push_back({core::EndOf(id), ghost.deficit, kGhostPrefix + ghost.name + " (recharged)"});
+          recharged = std::max(recharged, to);
+        }
         break;
+      }
     }
   }
 
@@ -244,7 +260,8 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
     if (f.started) {
       model.AddConstraint(core::kOrigin, start, f.start, f.start);
     } else {
-      const Time release = std::max(f.release, now);
+      const bool arm = robot.activities[a].kind != RobotActivityKind::kProcess;
+      const Time release = std::max({f.release, now, arm ? recharged : Time{0}});
       if (release > 0) model.AddPrecedence(core::kOrigin, start, release);
     }
   }

@@ -16,7 +16,10 @@
 ///    resource over the ghost and the facility's unloads still to come);
 ///  - a capacity loss is a ghost use of the rover's carrying capacity over [t1, t2);
 ///  - an energy loss (or a sensed battery below the predicted level) is a ghost
-///    consumption of the battery at a zero-length ghost activity fixed at its time.
+///    consumption of the battery at a zero-length ghost activity fixed at its time;
+///    when it takes the battery below its floor, the ghost lasts until the battery has
+///    recharged the deficit, which it consumes at its end, and every arm activity not
+///    started yet waits for that end (SplitEnergyGhost).
 /// Ghost intervals are clipped to the model's horizon.
 
 #include <cstdint>
@@ -57,6 +60,10 @@ struct GhostActivity {
   core::Time to = 0;
   /// Units of capacity, or energy units.
   int64_t amount = 0;
+  /// For kEnergy: the part of `amount` that would take the battery below its floor
+  /// (0: none). It is consumed at `to`, once the battery has recharged it, and no arm
+  /// activity starts before then: the floor is a planning rule the past cannot obey.
+  int64_t deficit = 0;
   std::string name;
 };
 
@@ -87,6 +94,12 @@ class ExecutionMonitor {
   /// Adds a ghost consumption of `amount` energy units at time `at` (battery
   /// resynchronisation).
   void AddEnergyGhost(core::Time at, int64_t amount, std::string name);
+
+  /// Splits energy ghost `ghost` (an index into ghosts()): `deficit` (0 < deficit <=
+  /// amount) of it is consumed at `recharged` (>= its time) instead, and no arm
+  /// activity starts before `recharged`. The agent calls it when the loss takes the
+  /// predicted level below the floor.
+  void SplitEnergyGhost(size_t ghost, int64_t deficit, core::Time recharged);
 
   /// The temporal model of the mission as known at `now` (see the file comment).
   /// `committed`, when >= 0, is the not-yet-started arm activity the rover is already

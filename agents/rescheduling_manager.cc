@@ -85,6 +85,7 @@ core::SolveResult ReschedulingManager::SolveWithBudget(const core::Model& model,
   options.seed = core::Prng::DeriveSeed(options_.seed, 1000 + static_cast<uint64_t>(repairs_));
   options.max_fail = iflat ? options_.repair_max_fail : 0;
   options.max_iterations = iflat ? options_.repair_max_iterations : 0;
+  options.initial_attempts = options_.repair_restarts;
   return core::SolveIflat(model, options);
 }
 

@@ -45,6 +45,10 @@ struct ReschedulingOptions {
   /// and after this many in all.
   int64_t repair_max_fail = 50;
   int64_t repair_max_iterations = 500;
+  /// Randomized ESTA restarts of a global repair whose first, deterministic pass
+  /// dead-ends (core::IflatOptions::initial_attempts): deterministic work, so a repair
+  /// that finds nothing fails after a bounded, machine-independent effort.
+  int64_t repair_restarts = 300;
   /// The initial plan's IFLAT budget (core::Solve).
   int64_t plan_max_fail = 200;
   int64_t plan_max_iterations = 5000;

@@ -71,6 +71,7 @@ RoverAgent::RoverAgent(const core::RobotProblem& problem, int rover, AgentOption
   manager.iflat_after_repair = options_.iflat_after_repair;
   manager.repair_max_fail = options_.repair_max_fail;
   manager.repair_max_iterations = options_.repair_max_iterations;
+  manager.repair_restarts = options_.repair_restarts;
   manager.plan_max_fail = options_.plan_max_fail;
   manager.plan_max_iterations = options_.plan_max_iterations;
   manager.seed = core::Prng::DeriveSeed(options_.seed, static_cast<uint64_t>(std::max(rover, 0)));
@@ -136,27 +137,75 @@ bool RoverAgent::Reschedule(Time now, const std::string& event_cause, const std:
   return true;
 }
 
+int64_t RoverAgent::CalcPredictedBattery(Time now) const {
+  const core::Reservoir& battery = model_.reservoirs[static_cast<size_t>(robot_.battery[0])];
+  // The predicted level just before the commands of this cycle: every consumption
+  // before now, and those at now that the world has already applied: the ghosts, and
+  // the arm activities that started at now (a delayed start begins inside the world's
+  // step, so this observation already shows its energy spent). A transport leaving at
+  // now has not driven yet.
+  std::set<std::string> applied_now;
+  for (core::ActivityId a = 0; a < catalog_->num_activities(); ++a) {
+    const ActivityFacts& f = monitor_->facts(a);
+    if (f.started && f.start == now) applied_now.insert(model_.activities[static_cast<size_t>(a)].name);
+  }
+  // Entries at now are skipped, not stopped at, when not applied: a consumption listed
+  // before a ghost at the same time must not hide it.
+  Time last = 0;
+  int64_t level = battery.initial;
+  int64_t applied_at_now = 0;
+  int64_t previous = -1;  // the level after the previous entry at now, once charged
+  const std::string prefix = kGhostPrefix;
+  for (const core::ReservoirLevel& entry : core::CalcReservoirLevels(model_, battery, schedule())) {
+    if (entry.time > now) break;
+    if (entry.time < now) {
+      last = entry.time;
+      level = entry.level;
+      continue;
+    }
+    if (previous < 0) previous = std::min(battery.ceiling, level + battery.production_per_unit * (now - last));
+    if (entry.after.rfind(prefix, 0) == 0 || applied_now.contains(entry.after)) {
+      applied_at_now += previous - entry.level;
+    }
+    previous = entry.level;
+  }
+  // The deficit of a loss is consumed, in the model, only once recharged; the world
+  // has lost it already.
+  int64_t pending_deficit = 0;
+  for (const GhostActivity& ghost : monitor_->ghosts()) {
+    if (ghost.deficit > 0 && ghost.from <= now && now < ghost.to) pending_deficit += ghost.deficit;
+  }
+  return std::min(battery.ceiling, level + battery.production_per_unit * (now - last)) - applied_at_now -
+         pending_deficit;
+}
+
+void RoverAgent::BoundEnergyGhosts(size_t first, Time now) {
+  const core::Reservoir& battery = model_.reservoirs[static_cast<size_t>(robot_.battery[0])];
+  if (battery.production_per_unit <= 0) return;  // nothing recharges: the repair says so
+  // model_ does not hold ghosts from `first` on yet: each lowers the level in turn.
+  int64_t level = CalcPredictedBattery(now);
+  for (size_t g = first; g < monitor_->ghosts().size(); ++g) {
+    const GhostActivity& ghost = monitor_->ghosts()[g];
+    if (ghost.kind != GhostActivity::Kind::kEnergy) continue;
+    level -= ghost.amount;
+    const int64_t deficit = std::min(ghost.amount, battery.floor - level);
+    if (deficit <= 0) continue;
+    const Time lag = (deficit + battery.production_per_unit - 1) / battery.production_per_unit;
+    monitor_->SplitEnergyGhost(g, deficit, ghost.from + lag);
+  }
+}
+
 bool RoverAgent::ResynchroniseBattery(const proto::Observation& observation) {
   const Time now = observation.time();
   if (!options_.resynchronise_battery || observation.at_site().empty()) return false;
-  const core::Reservoir& battery = model_.reservoirs[static_cast<size_t>(robot_.battery[0])];
-  // The predicted level just before the commands of this cycle: every consumption
-  // before now, and the ghost ones at now (the world has already applied those).
-  Time last = 0;
-  int64_t level = battery.initial;
-  const std::string prefix = kGhostPrefix;
-  for (const core::ReservoirLevel& entry : core::CalcReservoirLevels(model_, battery, schedule())) {
-    const bool ghost_now = entry.time == now && entry.after.rfind(prefix, 0) == 0;
-    if (entry.time >= now && !ghost_now) break;
-    last = entry.time;
-    level = entry.level;
-  }
-  const int64_t predicted = std::min(battery.ceiling, level + battery.production_per_unit * (now - last));
+  const int64_t predicted = CalcPredictedBattery(now);
   if (observation.battery_level() >= predicted) return false;
+  const size_t first = monitor_->ghosts().size();
   monitor_->AddEnergyGhost(now, predicted - observation.battery_level(),
                            "battery resynchronisation: sensed " +
                                std::to_string(observation.battery_level()) + ", predicted " +
                                std::to_string(predicted));
+  BoundEnergyGhosts(first, now);
   return true;
 }
 
@@ -175,7 +224,9 @@ std::vector<proto::Command> RoverAgent::Cycle(const proto::Observation& observat
   const Time now = observation.time();
   last_time_ = now;
   for (const proto::Event& event : observation.events()) report_.events.push_back(event);
+  const size_t ghosts_before = monitor_->ghosts().size();
   const SenseResult sensed = monitor_->Sense(observation, model_, schedule());
+  BoundEnergyGhosts(ghosts_before, now);
   UpdateActuals();
   if (!sensed.events.empty() || !sensed.deviations.empty()) {
     if (!Reschedule(now, Join(sensed.events), Join(sensed.deviations))) return {};

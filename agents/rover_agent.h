@@ -35,6 +35,8 @@ struct AgentOptions {
   bool iflat_after_repair = false;
   int64_t repair_max_fail = 50;
   int64_t repair_max_iterations = 500;
+  /// Randomized restarts of a global repair (ReschedulingOptions::repair_restarts).
+  int64_t repair_restarts = 300;
   /// The initial plan's IFLAT budget.
   int64_t plan_max_fail = 200;
   int64_t plan_max_iterations = 5000;
@@ -103,6 +105,12 @@ class RoverAgent {
   /// Adds a ghost consumption when the sensed battery is below the predicted level.
   /// Returns true when it did.
   bool ResynchroniseBattery(const proto::Observation& observation);
+  /// The battery level the current model and schedule predict at `now`, with what the
+  /// world has already applied at `now` (ghosts, arm activities started at `now`).
+  int64_t CalcPredictedBattery(core::Time now) const;
+  /// Splits each energy ghost from index `first` on whose loss takes the predicted
+  /// level below the floor (ExecutionMonitor::SplitEnergyGhost).
+  void BoundEnergyGhosts(size_t first, core::Time now);
   void Fail(core::Time now, const std::string& why);
   void UpdateActuals();
 
