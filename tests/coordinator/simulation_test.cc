@@ -1,0 +1,282 @@
+// Whole runs of one rover's SPA loop (DESIGN.md, "The SPA loop", "Determinism"): the
+// plan is executed as planned without events, every kind of event is absorbed or
+// stops the mission with a reason, runs are reproducible and a trace replays.
+
+#include "coordinator/simulation.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/validator.h"
+#include "proto/scenario_loader.h"
+
+namespace roverloop::coordinator {
+namespace {
+
+using agents::RepairStrategy;
+
+proto::Scenario Load(const std::string& name) {
+  core::StatusOr<proto::Scenario> scenario =
+      proto::LoadScenarioFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/" + name + ".textproto");
+  EXPECT_TRUE(scenario.ok()) << scenario.status().message();
+  return scenario.ok() ? *scenario : proto::Scenario();
+}
+
+struct RecordedRun {
+  std::unique_ptr<Simulation> sim;
+  RunResult result;
+  std::vector<proto::TraceRecord> records;
+};
+
+RecordedRun RunScenario(const proto::Scenario& scenario, RunOptions options) {
+  RecordedRun run;
+  core::StatusOr<std::unique_ptr<Simulation>> made = Simulation::Create(scenario, std::move(options));
+  EXPECT_TRUE(made.ok()) << made.status().message();
+  if (!made.ok()) return run;
+  run.sim = std::move(made).value();
+  run.result = run.sim->Run([&run](const proto::TraceRecord& record) {
+    run.records.push_back(record);
+    return true;
+  });
+  return run;
+}
+
+RunOptions Options(RepairStrategy strategy, std::vector<proto::Event> events = {}, uint64_t seed = 1) {
+  RunOptions options;
+  options.strategy = strategy;
+  options.seed = seed;
+  options.events = std::move(events);
+  return options;
+}
+
+proto::ActivityRef Ref(const std::string& job, proto::ActivityRef::Kind kind, int index) {
+  proto::ActivityRef ref;
+  ref.set_job(job);
+  ref.set_kind(kind);
+  ref.set_index(index);
+  return ref;
+}
+
+proto::Event Delay(core::Time time, const proto::ActivityRef& activity, int64_t amount) {
+  proto::Event e;
+  e.set_time(time);
+  *e.mutable_activity_delay()->mutable_activity() = activity;
+  e.mutable_activity_delay()->set_amount(amount);
+  return e;
+}
+
+proto::Event DurationChange(core::Time time, const proto::ActivityRef& activity, int64_t extra) {
+  proto::Event e;
+  e.set_time(time);
+  *e.mutable_duration_change()->mutable_activity() = activity;
+  e.mutable_duration_change()->set_extra(extra);
+  return e;
+}
+
+proto::Event Breakdown(core::Time time, const std::string& facility, core::Time from, core::Time to) {
+  proto::Event e;
+  e.set_time(time);
+  e.mutable_facility_breakdown()->set_facility(facility);
+  e.mutable_facility_breakdown()->set_from(from);
+  e.mutable_facility_breakdown()->set_to(to);
+  return e;
+}
+
+proto::Event CapacityLoss(core::Time time, int amount, core::Time from, core::Time to) {
+  proto::Event e;
+  e.set_time(time);
+  e.mutable_capacity_loss()->set_rover("robot");
+  e.mutable_capacity_loss()->set_amount(amount);
+  e.mutable_capacity_loss()->set_from(from);
+  e.mutable_capacity_loss()->set_to(to);
+  return e;
+}
+
+proto::Event EnergyLoss(core::Time time, int64_t amount) {
+  proto::Event e;
+  e.set_time(time);
+  e.mutable_energy_loss()->set_rover("robot");
+  e.mutable_energy_loss()->set_amount(amount);
+  return e;
+}
+
+// The executed schedule satisfies every constraint of the executed model: facilities,
+// the arm, the carrying capacity, and the battery never under its floor.
+void ExpectExecutionValid(const Simulation& sim) {
+  for (int r = 0; r < sim.num_agents(); ++r) {
+    const agents::RoverAgent& agent = sim.agent(r);
+    const core::ValidationReport report =
+        core::ValidateSchedule(agent.MakeExecutedModel(), agent.MakeExecutedSchedule());
+    std::string violations;
+    for (const core::Violation& v : report.violations) violations += v.message + "\n";
+    EXPECT_TRUE(report.valid) << agent.rover_name() << ":\n" << violations;
+  }
+}
+
+TEST(SimulationTest, LabSingleWithoutEventsExecutesThePlan) {
+  const RecordedRun run = RunScenario(Load("lab-single"), Options(RepairStrategy::kLocal));
+  ASSERT_TRUE(run.result.completed) << run.result.failure;
+  EXPECT_EQ(run.result.completed_jobs, 6);
+  EXPECT_EQ(run.result.actual_makespan, run.result.planned_makespan);
+  const agents::RoverAgent& agent = run.sim->agent(0);
+  ASSERT_FALSE(agent.report().activities.empty());
+  // Every activity ran for its planned duration, in the planned order, never early.
+  // (Exact start times drift by the seconds the rover turns in place before a drive,
+  // which the straight-line travel times of the model leave out.)
+  std::vector<std::pair<core::Time, std::string>> planned, actual;
+  for (const agents::ActivityExecution& a : agent.report().activities) {
+    EXPECT_GE(a.actual_start, a.planned_start) << a.name;
+    EXPECT_EQ(a.actual_end - a.actual_start, a.planned_end - a.planned_start) << a.name;
+    if (a.ref.kind() != proto::ActivityRef::PROCESS) {
+      planned.emplace_back(a.planned_start, a.name);
+      actual.emplace_back(a.actual_start, a.name);
+    }
+  }
+  std::sort(planned.begin(), planned.end());
+  std::sort(actual.begin(), actual.end());
+  for (size_t i = 0; i < planned.size(); ++i) EXPECT_EQ(planned[i].second, actual[i].second) << i;
+  ExpectExecutionValid(*run.sim);
+}
+
+struct EventCase {
+  std::string name;
+  std::vector<proto::Event> events;
+};
+
+class EventTest : public ::testing::TestWithParam<std::tuple<EventCase, RepairStrategy>> {};
+
+TEST_P(EventTest, CompletesWithAValidExecution) {
+  const auto& [event_case, strategy] = GetParam();
+  const RecordedRun run = RunScenario(Load("lab-single"), Options(strategy, event_case.events));
+  ASSERT_TRUE(run.result.completed) << run.result.failure;
+  EXPECT_EQ(run.result.completed_jobs, 6);
+  EXPECT_FALSE(run.sim->agent(0).report().events.empty());
+  ExpectExecutionValid(*run.sim);
+}
+
+std::vector<EventCase> EventCases() {
+  using K = proto::ActivityRef;
+  return {
+      {"Delay", {Delay(0, Ref("sample1", K::LOAD, 0), 30), Delay(50, Ref("sample3", K::UNLOAD, 1), 40)}},
+      {"DurationChange", {DurationChange(100, Ref("sample2", K::PROCESS, 1), 25),
+                          DurationChange(0, Ref("sample3", K::LOAD, 0), 20)}},
+      {"FacilityBreakdown", {Breakdown(200, "furnace", 250, 850), Breakdown(0, "centrifuge", 0, 400)}},
+      {"CapacityLoss", {CapacityLoss(400, 1, 400, 700), CapacityLoss(100, 2, 100, 200)}},
+      {"EnergyLoss", {EnergyLoss(600, 150), EnergyLoss(2500, 100)}},
+      {"AllFiveScripted",
+       {Delay(0, Ref("sample1", K::LOAD, 0), 30), DurationChange(100, Ref("sample2", K::PROCESS, 1), 25),
+        Breakdown(200, "furnace", 250, 850), CapacityLoss(400, 1, 400, 700), EnergyLoss(600, 150)}},
+  };
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    LabSingle, EventTest,
+    ::testing::Combine(::testing::ValuesIn(EventCases()),
+                       ::testing::Values(RepairStrategy::kLocal, RepairStrategy::kGlobal)),
+    [](const auto& test) {
+      return std::get<0>(test.param).name + "_" + agents::RepairStrategyName(std::get<1>(test.param));
+    });
+
+TEST(SimulationTest, ScriptedEventFileCompletesWithBothStrategies) {
+  core::StatusOr<proto::EventScript> script =
+      proto::LoadEventScriptFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto");
+  ASSERT_TRUE(script.ok()) << script.status().message();
+  const proto::Scenario scenario = Load("lab-single");
+  for (RepairStrategy strategy : {RepairStrategy::kLocal, RepairStrategy::kGlobal}) {
+    RunOptions options = Options(strategy);
+    GatherEvents(scenario, &*script, options);
+    const RecordedRun run = RunScenario(scenario, options);
+    EXPECT_TRUE(run.result.completed) << agents::RepairStrategyName(strategy) << ": " << run.result.failure;
+    EXPECT_EQ(run.result.completed_jobs, 6);
+    ExpectExecutionValid(*run.sim);
+  }
+}
+
+TEST(SimulationTest, EndlessBreakdownStopsWithAReason) {
+  // The furnace never comes back: samples 2, 3, 4 and 6 can never be processed.
+  for (RepairStrategy strategy : {RepairStrategy::kLocal, RepairStrategy::kGlobal}) {
+    const RecordedRun run = RunScenario(Load("lab-single"),
+                                Options(strategy, {Breakdown(10, "furnace", 10, int64_t{1} << 40)}));
+    EXPECT_FALSE(run.result.completed);
+    ASSERT_TRUE(run.result.failed);
+    EXPECT_EQ(run.result.failure.rfind("rover robot: mission failed at time 10: ", 0), 0u)
+        << run.result.failure;
+    EXPECT_NE(run.result.failure.find("breakdown of facility 'furnace'"), std::string::npos)
+        << run.result.failure;
+    EXPECT_EQ(run.result.end_time, 10);
+  }
+}
+
+TEST(SimulationTest, SameSeedSameTraceHash) {
+  const proto::Scenario scenario = Load("lunar-oxygen");
+  const RecordedRun first = RunScenario(scenario, Options(RepairStrategy::kLocal));
+  const RecordedRun second = RunScenario(scenario, Options(RepairStrategy::kLocal));
+  ASSERT_TRUE(first.result.completed) << first.result.failure;
+  EXPECT_EQ(first.result.trace_hash, second.result.trace_hash);
+  EXPECT_EQ(first.result.num_records, second.result.num_records);
+  EXPECT_EQ(first.result.trace_hash.size(), 16u);
+  // The crater rim slips draw from the seed: another seed drives differently.
+  const RecordedRun reseeded = RunScenario(scenario, Options(RepairStrategy::kLocal, {}, 2));
+  EXPECT_TRUE(reseeded.result.completed) << reseeded.result.failure;
+  EXPECT_NE(first.result.trace_hash, reseeded.result.trace_hash);
+}
+
+TEST(SimulationTest, StrategyIsPartOfTheTrace) {
+  const proto::Scenario scenario = Load("lab-single");
+  const std::vector<proto::Event> events = {EnergyLoss(600, 150)};
+  const RecordedRun local = RunScenario(scenario, Options(RepairStrategy::kLocal, events));
+  const RecordedRun global = RunScenario(scenario, Options(RepairStrategy::kGlobal, events));
+  EXPECT_NE(local.result.trace_hash, global.result.trace_hash);
+}
+
+// Replays `records` as `roverloop replay` does; returns the index of the first record
+// that differs, or -1 when every record is identical.
+int64_t FirstDifference(const proto::Scenario& scenario, const std::vector<proto::TraceRecord>& records) {
+  core::StatusOr<std::unique_ptr<Simulation>> sim = Simulation::Create(scenario, OptionsOfTrace(records));
+  EXPECT_TRUE(sim.ok()) << sim.status().message();
+  if (!sim.ok()) return -2;
+  size_t index = 0;
+  int64_t difference = -1;
+  (*sim)->Run([&](const proto::TraceRecord& record) {
+    if (index >= records.size() || record.SerializeAsString() != records[index].SerializeAsString()) {
+      difference = static_cast<int64_t>(index);
+      return false;
+    }
+    ++index;
+    return true;
+  });
+  if (difference < 0 && index != records.size()) difference = static_cast<int64_t>(index);
+  return difference;
+}
+
+TEST(SimulationTest, ReplayReproducesATraceAndFindsATamperedOne) {
+  const proto::Scenario scenario = Load("lab-single");
+  proto::RandomCampaign campaign;
+  campaign.set_duration_change_rate(0.002);
+  campaign.set_max_extra(60);
+  RunOptions options = Options(RepairStrategy::kLocal, {EnergyLoss(600, 150)});
+  options.campaigns.push_back(campaign);
+  RecordedRun run = RunScenario(scenario, options);
+  ASSERT_TRUE(run.result.completed) << run.result.failure;
+  ASSERT_GT(run.records.size(), 10u);
+  ASSERT_TRUE(run.records.front().has_header());
+  EXPECT_EQ(FirstDifference(scenario, run.records), -1);
+
+  // One observation's battery level changed: the replay stops at that record.
+  size_t tampered = 0;
+  int observations = 0;
+  for (size_t i = 0; i < run.records.size() && tampered == 0; ++i) {
+    if (run.records[i].has_observation() && ++observations == 50) tampered = i;
+  }
+  ASSERT_GT(tampered, 0u);
+  proto::Observation* observation = run.records[tampered].mutable_observation();
+  observation->set_battery_level(observation->battery_level() - 1);
+  EXPECT_EQ(FirstDifference(scenario, run.records), static_cast<int64_t>(tampered));
+}
+
+}  // namespace
+}  // namespace roverloop::coordinator
