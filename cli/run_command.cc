@@ -121,7 +121,7 @@ nlohmann::ordered_json MakeReport(const coordinator::Simulation& sim, const coor
   report["activities"] = std::move(activities);
   report["battery"] = std::move(battery);
   nlohmann::ordered_json events = nlohmann::ordered_json::array();
-  for (const proto::Event& e : sim.options().events) events.push_back(EventJson(e));
+  for (const proto::Event& e : sim.injected_events()) events.push_back(EventJson(e));
   report["events"] = std::move(events);
   report["cycles"] = result.cycles;
   report["real_time_factor"] = wall_s > 0 ? static_cast<double>(result.end_time) / wall_s : 0.0;
@@ -208,8 +208,8 @@ int RunMission(const RunFlags& flags) {
     std::cout << "lowest battery " << b["rover"].get<std::string>() << ": " << b["lowest"].get<int64_t>()
               << " at t=" << b["lowest_time"].get<int64_t>() << "\n";
   }
-  std::cout << "events " << options.events.size() + 0 << " scripted";
-  if (!options.campaigns.empty()) std::cout << " + random campaign";
+  std::cout << "events " << options.events.size() << " scripted";
+  if (!options.campaigns.empty()) std::cout << " + " << options.campaigns.size() << " random campaign(s)";
   std::cout << ", " << report["events"].size() << " injected\n";
   std::snprintf(line, sizeof line, "simulated %lld time units in %.3f s wall (%.0fx)\n",
                 static_cast<long long>(result.end_time), wall_s,

@@ -162,6 +162,7 @@ RunResult Simulation::Run(const RecordSink& sink) {
   }
   std::stable_sort(events.begin(), events.end(),
                    [](const proto::Event& a, const proto::Event& b) { return a.time() < b.time(); });
+  injected_events_ = events;
   for (const proto::Event& event : events) {
     if (core::Status status = world_->Inject(event); !status.ok()) {
       result.failed = true;

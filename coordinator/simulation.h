@@ -96,6 +96,9 @@ class Simulation {
   int num_agents() const { return static_cast<int>(agents_.size()); }
   const agents::RoverAgent& agent(int rover) const { return *agents_[static_cast<size_t>(rover)]; }
   const RunOptions& options() const { return options_; }
+  /// Every event the run injected (the given ones and the campaigns' draws), in time
+  /// order; filled by Run().
+  const std::vector<proto::Event>& injected_events() const { return injected_events_; }
 
  private:
   Simulation() = default;
@@ -106,6 +109,7 @@ class Simulation {
   core::RobotProblem problem_;
   std::unique_ptr<world::World> world_;
   std::vector<std::unique_ptr<agents::RoverAgent>> agents_;
+  std::vector<proto::Event> injected_events_;
 };
 
 /// The header record of a run of `scenario` with `options`.
