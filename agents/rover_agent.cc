@@ -66,14 +66,7 @@ RoverAgent::RoverAgent(const core::RobotProblem& problem, int rover, AgentOption
   model_ = robot_.model;
   catalog_ = std::make_unique<ActivityCatalog>(problem_, robot_);
   monitor_ = std::make_unique<ExecutionMonitor>(*catalog_, rover_name_);
-  ReschedulingOptions manager;
-  manager.strategy = options_.strategy;
-  manager.iflat_after_repair = options_.iflat_after_repair;
-  manager.repair_max_fail = options_.repair_max_fail;
-  manager.repair_max_iterations = options_.repair_max_iterations;
-  manager.repair_restarts = options_.repair_restarts;
-  manager.plan_max_fail = options_.plan_max_fail;
-  manager.plan_max_iterations = options_.plan_max_iterations;
+  ReschedulingOptions manager = options_;
   manager.seed = core::Prng::DeriveSeed(options_.seed, static_cast<uint64_t>(std::max(rover, 0)));
   manager_ = std::make_unique<ReschedulingManager>(manager, catalog_->num_activities());
   report_.rover = rover_name_;

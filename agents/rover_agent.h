@@ -27,24 +27,13 @@
 
 namespace roverloop::agents {
 
-/// How an agent plans and repairs. Every limit is deterministic work.
-struct AgentOptions {
-  /// Local (keep the precedences, extended ESTA again) or global (solve again).
-  RepairStrategy strategy = RepairStrategy::kLocal;
-  /// Run IFLAT after each repair within repair_max_fail / repair_max_iterations.
-  bool iflat_after_repair = false;
-  int64_t repair_max_fail = 50;
-  int64_t repair_max_iterations = 500;
-  /// Randomized restarts of a global repair (ReschedulingOptions::repair_restarts).
-  int64_t repair_restarts = 300;
-  /// The initial plan's IFLAT budget.
-  int64_t plan_max_fail = 200;
-  int64_t plan_max_iterations = 5000;
+/// How an agent plans and repairs: the rescheduling manager's deterministic limits
+/// (whose `seed` is here the run's seed: the agent derives its manager's stream from
+/// (seed, rover index)), and the monitor's battery check.
+struct AgentOptions : ReschedulingOptions {
   /// Compare the sensed battery level with the predicted one while the rover stands at
   /// a site, and add a ghost consumption for any shortfall.
   bool resynchronise_battery = true;
-  /// Seed of the run; the agent derives its streams from (seed, rover index).
-  uint64_t seed = 1;
 };
 
 /// One rover's agent.
