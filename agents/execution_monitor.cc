@@ -200,6 +200,10 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
 
   // No arm activity starts before the battery has recharged the deficit of a loss.
   Time recharged = 0;
+  // The energy ghosts' consumptions, listed before the mission's: the world applies a
+  // loss before the commands of the same cycle, and the resource levelling blames the
+  // later entry of a tie, which must be an arm activity it can delay (a loss is fixed).
+  std::vector<core::ReservoirConsumption> ghost_consumptions;
   for (size_t g = 0; g < ghosts_.size(); ++g) {
     // Ghost g is always activity n + g, so that kept precedences keep their meaning;
     // an absorbed or empty one holds no resource.
@@ -218,7 +222,7 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
             {core::StartOf(id), core::EndOf(id), ghost.amount, ghost.name});
         break;
       case GhostActivity::Kind::kEnergy: {
-        auto& consumptions = model.reservoirs[static_cast<size_t>(robot.battery[0])].consumptions;
+        auto& consumptions = ghost_consumptions;
         if (ghost.amount > ghost.deficit) {
           consumptions.push_back({core::StartOf(id), ghost.amount - ghost.deficit, kGhostPrefix + ghost.name});
         }
@@ -230,6 +234,9 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
       }
     }
   }
+
+  auto& consumptions = model.reservoirs[static_cast<size_t>(robot.battery[0])].consumptions;
+  consumptions.insert(consumptions.begin(), ghost_consumptions.begin(), ghost_consumptions.end());
 
   // The dispatcher unloads at a facility only while it is available: each facility with
   // a ghost gets an access resource over that ghost and the unloads still to come there.

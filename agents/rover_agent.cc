@@ -175,16 +175,42 @@ int64_t RoverAgent::CalcPredictedBattery(Time now) const {
 void RoverAgent::BoundEnergyGhosts(size_t first, Time now) {
   const core::Reservoir& battery = model_.reservoirs[static_cast<size_t>(robot_.battery[0])];
   if (battery.production_per_unit <= 0) return;  // nothing recharges: the repair says so
-  // model_ does not hold ghosts from `first` on yet: each lowers the level in turn.
-  int64_t level = CalcPredictedBattery(now);
+  // The transport leaving at the end of an arm activity running at now (or ending at
+  // now) is consumed at a fixed time the rover cannot wait past: the deficit must leave
+  // room for it. Its energy depends on the next arm activity: the committed one when
+  // known, else the largest from here to any arm activity not started yet.
+  int64_t outgoing = 0;
+  if (battery.transition_resource >= 0) {
+    const core::UnaryResource& arm = model_.unary_resources[static_cast<size_t>(battery.transition_resource)];
+    core::ActivityId committed = dispatcher_ ? dispatcher_->committed() : -1;
+    if (committed >= 0 && monitor_->facts(committed).started) committed = -1;
+    for (size_t i = 0; i < arm.activities.size(); ++i) {
+      const ActivityFacts& x = monitor_->facts(arm.activities[i]);
+      if (!x.started || (x.done && x.end < now)) continue;
+      const size_t cx = static_cast<size_t>(arm.setup_class[i]);
+      for (size_t j = 0; j < arm.activities.size(); ++j) {
+        const core::ActivityId y = arm.activities[j];
+        if (monitor_->facts(y).started || (committed >= 0 && y != committed)) continue;
+        const size_t cy = static_cast<size_t>(arm.setup_class[j]);
+        if (cx < battery.transition_energy.size() && cy < battery.transition_energy[cx].size()) {
+          outgoing = std::max(outgoing, battery.transition_energy[cx][cy]);
+        }
+      }
+    }
+  }
+  // model_ does not hold ghosts from `first` on yet: each lowers the level in turn. The
+  // predicted level already counts the deficits still pending, so the battery recharges
+  // this one after them: it is recharged when the level is back at the floor.
+  int64_t level = CalcPredictedBattery(now) - outgoing;
   for (size_t g = first; g < monitor_->ghosts().size(); ++g) {
     const GhostActivity& ghost = monitor_->ghosts()[g];
     if (ghost.kind != GhostActivity::Kind::kEnergy) continue;
     level -= ghost.amount;
-    const int64_t deficit = std::min(ghost.amount, battery.floor - level);
+    const int64_t missing = battery.floor - level;
+    const int64_t deficit = std::min(ghost.amount, missing);
     if (deficit <= 0) continue;
-    const Time lag = (deficit + battery.production_per_unit - 1) / battery.production_per_unit;
-    monitor_->SplitEnergyGhost(g, deficit, ghost.from + lag);
+    const Time lag = (missing + battery.production_per_unit - 1) / battery.production_per_unit;
+    monitor_->SplitEnergyGhost(g, deficit, std::max(ghost.from, now) + lag);
   }
 }
 

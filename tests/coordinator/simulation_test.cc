@@ -196,6 +196,18 @@ TEST(SimulationTest, ScriptedEventFileCompletesWithBothStrategies) {
   }
 }
 
+TEST(SimulationTest, LargeLateEnergyLossIsRecoveredByWaitingToRecharge) {
+  // 500 units lost mid-mission take the battery far below its floor: the rover waits
+  // where it stands until it has recharged, with either strategy.
+  for (RepairStrategy strategy : {RepairStrategy::kLocal, RepairStrategy::kGlobal}) {
+    const RecordedRun run = RunScenario(Load("lab-single"), Options(strategy, {EnergyLoss(1500, 500)}));
+    ASSERT_TRUE(run.result.completed) << agents::RepairStrategyName(strategy) << ": " << run.result.failure;
+    EXPECT_EQ(run.result.completed_jobs, 6);
+    EXPECT_FALSE(run.sim->agent(0).report().events.empty());
+    ExpectExecutionValid(*run.sim);
+  }
+}
+
 TEST(SimulationTest, EndlessBreakdownStopsWithAReason) {
   // The furnace never comes back: samples 2, 3, 4 and 6 can never be processed.
   for (RepairStrategy strategy : {RepairStrategy::kLocal, RepairStrategy::kGlobal}) {
