@@ -13,6 +13,8 @@
 namespace roverloop::proto {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 // Keeps the parser's errors as "source:line:column: message" (1-based) instead of
 // letting protobuf log them.
 class ParseErrorCollector : public google::protobuf::io::ErrorCollector {
@@ -117,6 +119,8 @@ std::string TimeUnitOf(const Scenario& scenario) {
   return scenario.time_unit().empty() ? "s" : scenario.time_unit();
 }
 
+double TurnRateOf(const Rover& rover) { return rover.has_turn_rate() ? rover.turn_rate() : 1.0; }
+
 core::StatusOr<core::RobotProblem> MakeRobotProblem(const Scenario& scenario) {
   if (core::Status status = ValidateScenario(scenario); !status.ok()) return status;
 
@@ -189,10 +193,14 @@ core::StatusOr<core::RobotProblem> MakeRobotProblem(const Scenario& scenario) {
 
     std::vector<std::vector<core::Time>> travel = explicit_travel;
     if (travel.empty()) {
+      // The functional layer turns in place towards the next site, at most half a
+      // circle, then drives straight: travel times are an upper bound of that on flat
+      // ground, so a rover without trouble arrives in time and waits for its start.
+      const double turn = kPi / TurnRateOf(rover);
       travel.assign(n, std::vector<core::Time>(n, 0));
       for (size_t i = 0; i < n; ++i) {
         for (size_t j = 0; j < n; ++j)
-          travel[i][j] = i == j ? 0 : CeilTolerant(distance[i][j] / spec.speed);
+          travel[i][j] = i == j ? 0 : CeilTolerant(distance[i][j] / spec.speed + turn);
       }
       // Rounding up each trip on its own can only break the triangle inequality through
       // floating-point noise; closing under shortest paths (Floyd-Warshall) restores it.

@@ -43,6 +43,10 @@ std::string ScenarioToText(const Scenario& scenario);
 /// The scenario's time unit: `time_unit`, or "s" when it is empty.
 std::string TimeUnitOf(const Scenario& scenario);
 
+/// How fast `rover` turns in place, radians per time unit: `turn_rate`, or 1 when unset.
+/// The world turns at this rate and the planner's travel times allow for it.
+double TurnRateOf(const Rover& rover);
+
 /// Validates `scenario` (ValidateScenario) and builds the robot problem: sites,
 /// facilities, jobs and rovers in file order become indices 0, 1, ...; references by
 /// name become those indices. For each rover r and sites i, j:

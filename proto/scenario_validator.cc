@@ -350,6 +350,7 @@ std::vector<bool> ValidateRovers(const Scenario& scenario, const Names& names, E
     bool ok = names.sites.Resolve(where.Field("depot"), rover.depot(), errors) >= 0;
     const bool speed_ok = CheckPositive(where.Field("speed"), rover.speed(), errors);
     ok &= speed_ok;
+    if (rover.has_turn_rate()) ok &= CheckPositive(where.Field("turn_rate"), rover.turn_rate(), errors);
     ok &= CheckTime(where.Field("load_duration"), rover.load_duration(), errors);
     ok &= CheckTime(where.Field("unload_duration"), rover.unload_duration(), errors);
     ok &= CheckInRange(where.Field("capacity"), rover.capacity(), 1, 1'000'000,

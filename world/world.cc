@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "core/check.h"
+#include "proto/scenario_loader.h"
 #include "proto/scenario_validator.h"
 #include "world/world_state.h"
 
@@ -54,10 +55,6 @@ core::StatusOr<std::unique_ptr<World>> World::Create(const proto::Scenario& scen
                                std::to_string(options.substeps_per_time_unit) +
                                ": must be >= 1");
   }
-  if (options.turn_rate_rad <= 0 || !std::isfinite(options.turn_rate_rad)) {
-    return core::Status::Error("WorldOptions.turn_rate_rad = " +
-                               std::to_string(options.turn_rate_rad) + ": must be > 0");
-  }
   return std::make_unique<World>(scenario, seed, options);
 }
 
@@ -101,6 +98,7 @@ World::Impl::Impl(const proto::Scenario& scenario, uint64_t seed, WorldOptions o
     RoverTruth rover(core::Prng::DeriveSeed(seed, NameId("world/slip/" + r.name())));
     rover.name = r.name();
     rover.speed = r.speed();
+    rover.turn_rate = proto::TurnRateOf(r);
     rover.load_duration = r.load_duration();
     rover.unload_duration = r.unload_duration();
     rover.capacity = r.capacity();

@@ -103,8 +103,6 @@ struct WorldOptions {
   /// Physics substeps per time unit (at least this many; more for rovers faster than
   /// 1 m per substep, so that Box2D never clamps a step).
   int substeps_per_time_unit = 10;
-  /// How fast a rover turns, radians per time unit.
-  double turn_rate_rad = 1.0;
   /// The rover drives forward only while its heading is within this angle of the
   /// target's bearing, radians; beyond it, it turns in place.
   double drive_heading_tolerance_rad = 0.1;

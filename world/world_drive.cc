@@ -47,13 +47,15 @@ void World::Impl::StopMoving(int rover) {
 
 void World::Impl::StepDriveUnit() {
   double fastest = 0.0;
+  double fastest_turn = 0.0;
   for (const RoverTruth& r : rovers) {
-    if (r.driving) fastest = std::max(fastest, r.speed);
+    if (!r.driving) continue;
+    fastest = std::max(fastest, r.speed);
+    fastest_turn = std::max(fastest_turn, r.turn_rate);
   }
   const int substeps = std::clamp(
       std::max(options.substeps_per_time_unit,
-               static_cast<int>(std::ceil(std::max(fastest / kMaxMetresPerSubstep,
-                                                   options.turn_rate_rad)))),
+               static_cast<int>(std::ceil(std::max(fastest / kMaxMetresPerSubstep, fastest_turn)))),
       1, kMaxSubsteps);
   const double h = 1.0 / substeps;
 
@@ -85,7 +87,7 @@ void World::Impl::StepDriveUnit() {
       const double dy = target.y - p.y;
       const double dist = std::hypot(dx, dy);
       const double error = CalcWrappedAngle(std::atan2(dy, dx) - p.heading);
-      const double turn = std::clamp(error / h, -options.turn_rate_rad, options.turn_rate_rad);
+      const double turn = std::clamp(error / h, -r.turn_rate, r.turn_rate);
       double forward = 0.0;
       if (std::abs(error) <= options.drive_heading_tolerance_rad) {
         // Land on the site rather than overshoot it in the last substep.

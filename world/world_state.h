@@ -100,6 +100,7 @@ struct RoverTruth {
 
   std::string name;
   double speed = 1.0;
+  double turn_rate = 1.0;  // radians per time unit
   core::Time load_duration = 0;
   core::Time unload_duration = 0;
   int capacity = 1;

@@ -116,12 +116,14 @@ TEST(MakeRobotProblemTest, HandComputedTravelAndEnergy) {
   ASSERT_TRUE(problem.ok()) << problem.status().message();
   ASSERT_EQ(problem->sites.size(), 4u);
   ASSERT_EQ(problem->rovers.size(), 2u);
-  // Distances: depot-a 3, depot-b 5, depot-c 4, a-b 4, a-c 5, b-c 3.
-  // "fast": ceil(d / 2); "slow": ceil(d / 0.7) = 5, 8, 6, 6, 8, 5.
+  // Distances: depot-a 3, depot-b 5, depot-c 4, a-b 4, a-c 5, b-c 3; every trip also
+  // allows pi time units to turn (turn_rate unset: 1 radian per time unit).
+  // "fast": ceil(d / 2 + pi) = 5, 6, 6, 6, 6, 5;
+  // "slow": ceil(d / 0.7 + pi) = 8, 11, 9, 9, 11, 8.
   const std::vector<std::vector<core::Time>> fast = {
-      {0, 2, 3, 2}, {2, 0, 2, 3}, {3, 2, 0, 2}, {2, 3, 2, 0}};
+      {0, 5, 6, 6}, {5, 0, 6, 6}, {6, 6, 0, 5}, {6, 6, 5, 0}};
   const std::vector<std::vector<core::Time>> slow = {
-      {0, 5, 8, 6}, {5, 0, 6, 8}, {8, 6, 0, 5}, {6, 8, 5, 0}};
+      {0, 8, 11, 9}, {8, 0, 9, 11}, {11, 9, 0, 8}, {9, 11, 8, 0}};
   EXPECT_EQ(problem->travel[0], fast);
   EXPECT_EQ(problem->travel[1], slow);
   // Energy: ceil(d * 0.5) and d * 3.

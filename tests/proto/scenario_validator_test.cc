@@ -67,6 +67,12 @@ TEST(ValidateScenarioTest, NonPositiveSpeed) {
   EXPECT_EQ(Errors(scenario), "rovers[0] 'r1': speed = -1: must be > 0 and finite");
 }
 
+TEST(ValidateScenarioTest, NonPositiveTurnRate) {
+  Scenario scenario = Base();
+  scenario.mutable_rovers(0)->set_turn_rate(0);
+  EXPECT_EQ(Errors(scenario), "rovers[0] 'r1': turn_rate = 0: must be > 0 and finite");
+}
+
 TEST(ValidateScenarioTest, UnnamedEntitiesArePathedByIndexAlone) {
   Scenario scenario = Base();
   scenario.mutable_rovers(0)->set_name("");
