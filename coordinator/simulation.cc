@@ -85,27 +85,10 @@ core::StatusOr<std::unique_ptr<Simulation>> Simulation::Create(const proto::Scen
     agent_options.strategy = sim->options_.strategy;
     agent_options.iflat_after_repair = sim->options_.iflat_after_repair;
     agent_options.seed = sim->options_.seed;
-    sim->agents_.push_back(
-        std::make_unique<agents::RoverAgent>(sim->problem_, r, agent_options, std::move(jobs)));
+    sim->links_.push_back(std::make_unique<InProcessLink>(
+        std::make_unique<agents::RoverAgent>(sim->problem_, r, agent_options, std::move(jobs))));
   }
   return sim;
-}
-
-// The earliest scheduled start, after `now`, of an activity that has not started: the
-// time an agent will next act on its own.
-core::Time Simulation::NextScheduledStart(core::Time now) const {
-  core::Time next = world::kNever;
-  for (const auto& agent : agents_) {
-    if (agent->done() || agent->failed()) continue;
-    const auto& activities = agent->report().activities;
-    const core::Schedule& schedule = agent->schedule();
-    for (size_t a = 0; a < activities.size() && a < schedule.start.size(); ++a) {
-      if (activities[a].actual_start < 0 && schedule.start[a] > now) {
-        next = std::min(next, schedule.start[a]);
-      }
-    }
-  }
-  return next;
 }
 
 RunResult Simulation::Run(const RecordSink& sink) {
@@ -117,10 +100,9 @@ RunResult Simulation::Run(const RecordSink& sink) {
     return !result.aborted;
   };
   result.total_jobs = static_cast<int>(problem_.jobs.size());
-  const size_t rovers = agents_.size();
+  const size_t rovers = links_.size();
   result.lowest_battery.assign(rovers, std::numeric_limits<int64_t>::max());
   result.lowest_battery_time.assign(rovers, 0);
-  std::vector<size_t> repairs_seen(rovers, 0);
 
   auto finish = [&](core::Time now) {
     proto::TraceRecord footer;
@@ -128,9 +110,9 @@ RunResult Simulation::Run(const RecordSink& sink) {
     result.end_time = now;
     result.completed_jobs = world_->completed_jobs();
     result.completed = !result.failed && result.completed_jobs == result.total_jobs;
-    for (const auto& agent : agents_) {
-      result.planned_makespan = std::max(result.planned_makespan, agent->planned_makespan());
-      result.actual_makespan = std::max(result.actual_makespan, agent->actual_makespan());
+    for (const auto& link : links_) {
+      result.planned_makespan = std::max(result.planned_makespan, link->agent().planned_makespan());
+      result.actual_makespan = std::max(result.actual_makespan, link->agent().actual_makespan());
     }
     f->set_end_time(now);
     f->set_completed_jobs(result.completed_jobs);
@@ -144,15 +126,15 @@ RunResult Simulation::Run(const RecordSink& sink) {
   };
 
   if (!emit(MakeHeader(scenario_, options_))) return finish(0);
-  for (const auto& agent : agents_) {
-    if (core::Status status = agent->Plan(); !status.ok()) {
+  for (const auto& link : links_) {
+    if (core::Status status = link->agent().Plan(); !status.ok()) {
       result.failed = true;
-      result.failure = "rover " + agent->rover_name() + " has no plan: " + status.message();
+      result.failure = "rover " + link->agent().rover_name() + " has no plan: " + status.message();
       return finish(0);
     }
   }
   core::Time planned = 0;
-  for (const auto& agent : agents_) planned = std::max(planned, agent->planned_makespan());
+  for (const auto& link : links_) planned = std::max(planned, link->agent().planned_makespan());
   // Every event, drawn campaigns included, is recorded before the first observation.
   std::vector<proto::Event> events = options_.events;
   for (const proto::RandomCampaign& campaign : options_.campaigns) {
@@ -175,6 +157,9 @@ RunResult Simulation::Run(const RecordSink& sink) {
   }
   const core::Time max_time = options_.max_time > 0 ? options_.max_time : 10 * planned + 1000;
 
+  std::vector<bool> done(rovers, false);
+  std::vector<core::Time> next_start(rovers, world::kNever);
+  int repairs_made = 0;
   core::Time now = 0;
   while (true) {
     ++result.cycles;
@@ -188,15 +173,14 @@ RunResult Simulation::Run(const RecordSink& sink) {
       proto::TraceRecord seen;
       *seen.mutable_observation() = observation;
       if (!emit(seen)) return finish(now);
-      agents::RoverAgent& agent = *agents_[r];
-      const std::vector<proto::Command> commands = agent.Cycle(observation);
-      const auto& repairs = agent.report().repairs;
-      for (; repairs_seen[r] < repairs.size(); ++repairs_seen[r]) {
+      // The agent is reached only through its link: the observation out, its reply in.
+      const proto::AgentReply reply = links_[r]->Exchange(observation);
+      for (const proto::RepairRecord& made : reply.repairs()) {
         proto::TraceRecord repair;
-        *repair.mutable_repair() = repairs[repairs_seen[r]];
+        *repair.mutable_repair() = made;
         if (!emit(repair)) return finish(now);
       }
-      for (const proto::Command& command : commands) {
+      for (const proto::Command& command : reply.commands()) {
         proto::TraceRecord sent;
         *sent.mutable_command() = command;
         if (!emit(sent)) return finish(now);
@@ -205,19 +189,17 @@ RunResult Simulation::Run(const RecordSink& sink) {
         ROVERLOOP_CHECK(applied.ok());
         commanded = true;
       }
-      if (agent.failed()) {
+      done[r] = reply.done();
+      next_start[r] = reply.has_next_start() ? reply.next_start() : world::kNever;
+      repairs_made += reply.repairs_size();
+      if (reply.failed()) {
         result.failed = true;
-        result.failure = "rover " + agent.rover_name() + ": " + agent.failure();
+        result.failure = "rover " + world_->rover_names()[r] + ": " + reply.failure();
       }
     }
-    bool all_done = true;
-    for (const auto& agent : agents_) all_done = all_done && agent->done();
+    const bool all_done = std::all_of(done.begin(), done.end(), [](bool d) { return d; });
     if (result.failed || all_done) break;
-    if (options_.progress) {
-      int repairs = 0;
-      for (const auto& agent : agents_) repairs += static_cast<int>(agent->report().repairs.size());
-      options_.progress({now, world_->completed_jobs(), result.total_jobs, repairs});
-    }
+    if (options_.progress) options_.progress({now, world_->completed_jobs(), result.total_jobs, repairs_made});
     if (now >= max_time) {
       result.failed = true;
       result.failure = "the mission did not finish by t=" + std::to_string(max_time);
@@ -229,7 +211,8 @@ RunResult Simulation::Run(const RecordSink& sink) {
     for (size_t r = 0; r < rovers; ++r) driving = driving || world_->driving(static_cast<int>(r));
     core::Time next = now + options_.step;
     if (!driving && !commanded) {
-      const core::Time wake = std::min(world_->NextChange(), NextScheduledStart(now));
+      const core::Time wake =
+          std::min(world_->NextChange(), *std::min_element(next_start.begin(), next_start.end()));
       if (wake >= world::kNever) {
         result.failed = true;
         result.failure = "the mission is stuck at t=" + std::to_string(now) +

@@ -1,6 +1,7 @@
 #pragma once
 /// The simulation host (DESIGN.md, "The SPA loop"): it owns the world and the clock,
-/// runs one agent per rover over an in-process link, injects the exogenous events, and
+/// runs one agent per rover over an in-process link (AgentLink: observations out,
+/// replies in, as bytes), injects the exogenous events, and
 /// records every command, observation, event and repair as the run's trace.
 ///
 /// The clock advances in fixed integer steps; when no rover drives and no command was
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "agents/rover_agent.h"
+#include "coordinator/agent_link.h"
 #include "coordinator/trace.h"
 #include "core/robot_problem.h"
 #include "proto/scenario.pb.h"
@@ -93,8 +95,10 @@ class Simulation {
 
   const world::World& world() const { return *world_; }
   const core::RobotProblem& problem() const { return problem_; }
-  int num_agents() const { return static_cast<int>(agents_.size()); }
-  const agents::RoverAgent& agent(int rover) const { return *agents_[static_cast<size_t>(rover)]; }
+  int num_agents() const { return static_cast<int>(links_.size()); }
+  /// Rover `rover`'s agent, for reports after the run (the loop reaches it only through
+  /// its link).
+  const agents::RoverAgent& agent(int rover) const { return links_[static_cast<size_t>(rover)]->agent(); }
   const RunOptions& options() const { return options_; }
   /// Every event the run injected (the given ones and the campaigns' draws), in time
   /// order; filled by Run().
@@ -102,13 +106,12 @@ class Simulation {
 
  private:
   Simulation() = default;
-  core::Time NextScheduledStart(core::Time now) const;
 
   proto::Scenario scenario_;
   RunOptions options_;
   core::RobotProblem problem_;
   std::unique_ptr<world::World> world_;
-  std::vector<std::unique_ptr<agents::RoverAgent>> agents_;
+  std::vector<std::unique_ptr<InProcessLink>> links_;
   std::vector<proto::Event> injected_events_;
 };
 
