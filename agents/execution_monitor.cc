@@ -127,6 +127,17 @@ std::string ExecutionMonitor::Apply(const proto::Event& event, const core::Sched
       const int facility = catalog_->FindFacility(b.facility());
       if (facility < 0 || b.to() <= b.from()) return "";
       const std::string text = "breakdown of facility '" + b.facility() + "' over " + Interval(b.from(), b.to());
+      // The facility is down while any breakdown lasts: one that overlaps or touches a
+      // known one widens it (two fixed ghosts on one facility could never be ordered).
+      // Ghosts keep their indices, so nothing is removed.
+      for (GhostActivity& ghost : ghosts_) {
+        if (ghost.kind == GhostActivity::Kind::kFacility && ghost.facility == facility &&
+            b.from() <= ghost.to && ghost.from <= b.to()) {
+          ghost.from = std::min(ghost.from, b.from());
+          ghost.to = std::max(ghost.to, b.to());
+          return text;
+        }
+      }
       ghosts_.push_back({GhostActivity::Kind::kFacility, facility, b.from(), b.to(), 0, 0, text});
       return text;
     }

@@ -208,6 +208,20 @@ TEST(SimulationTest, LargeLateEnergyLossIsRecoveredByWaitingToRecharge) {
   }
 }
 
+TEST(SimulationTest, OverlappingBreakdownsOfOneFacilityAreOneOutage) {
+  // A second breakdown of the spectrometer inside the first (the case a random
+  // campaign drew for seed 1): the facility is down over the union, and the mission
+  // waits it out with either strategy.
+  for (RepairStrategy strategy : {RepairStrategy::kLocal, RepairStrategy::kGlobal}) {
+    const RecordedRun run = RunScenario(
+        Load("lab-single"),
+        Options(strategy, {Breakdown(1418, "spectrometer", 1418, 1997), Breakdown(1468, "spectrometer", 1468, 1560)}));
+    ASSERT_TRUE(run.result.completed) << agents::RepairStrategyName(strategy) << ": " << run.result.failure;
+    EXPECT_EQ(run.result.completed_jobs, 6);
+    ExpectExecutionValid(*run.sim);
+  }
+}
+
 TEST(SimulationTest, EndlessBreakdownStopsWithAReason) {
   // The furnace never comes back: samples 2, 3, 4 and 6 can never be processed.
   for (RepairStrategy strategy : {RepairStrategy::kLocal, RepairStrategy::kGlobal}) {
