@@ -40,6 +40,16 @@ std::vector<ActivityId> ByStart(const core::Schedule& schedule) {
   return order;
 }
 
+// The lowest level among `levels` (the initial level when lower) and when.
+std::pair<int64_t, core::Time> CalcLowest(const core::Reservoir& battery,
+                                          const std::vector<core::ReservoirLevel>& levels) {
+  std::pair<int64_t, core::Time> lowest{battery.initial, 0};
+  for (const core::ReservoirLevel& level : levels) {
+    if (level.level < lowest.first) lowest = {level.level, level.time};
+  }
+  return lowest;
+}
+
 }  // namespace
 
 nlohmann::ordered_json ActivitiesJson(const core::RobotProblem& problem, const core::RobotModel& robot,
@@ -63,15 +73,11 @@ nlohmann::ordered_json BatteryJson(const core::RobotProblem& problem, const core
     entry["ceiling"] = battery.ceiling;
     entry["charge_rate"] = battery.production_per_unit;
     nlohmann::ordered_json levels = nlohmann::ordered_json::array();
-    int64_t lowest = battery.initial;
-    core::Time lowest_at = 0;
-    for (const core::ReservoirLevel& level : core::CalcReservoirLevels(robot.model, battery, schedule)) {
+    const std::vector<core::ReservoirLevel> computed = core::CalcReservoirLevels(robot.model, battery, schedule);
+    for (const core::ReservoirLevel& level : computed) {
       levels.push_back({{"time", level.time}, {"level", level.level}, {"after", level.after}});
-      if (level.level < lowest) {
-        lowest = level.level;
-        lowest_at = level.time;
-      }
     }
+    const auto [lowest, lowest_at] = CalcLowest(battery, computed);
     entry["lowest"] = {{"level", lowest}, {"time", lowest_at}};
     entry["levels"] = std::move(levels);
     out.push_back(std::move(entry));
@@ -152,14 +158,8 @@ std::string FormatRobotSchedule(const core::RobotProblem& problem, const core::R
       out << line;
     }
     const core::Reservoir& battery = robot.model.reservoirs[static_cast<size_t>(robot.battery[r])];
-    int64_t lowest = battery.initial;
-    core::Time lowest_at = 0;
-    for (const core::ReservoirLevel& level : core::CalcReservoirLevels(robot.model, battery, schedule)) {
-      if (level.level < lowest) {
-        lowest = level.level;
-        lowest_at = level.time;
-      }
-    }
+    const auto [lowest, lowest_at] =
+        CalcLowest(battery, core::CalcReservoirLevels(robot.model, battery, schedule));
     out << "  lowest battery " << lowest << " at t=" << lowest_at << " (floor " << battery.floor
         << ", capacity " << battery.ceiling << ")\n";
   }
