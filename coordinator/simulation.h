@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "agents/rover_agent.h"
-#include "coordinator/agent_link.h"
+#include "coordinator/inprocess_link.h"
 #include "coordinator/trace.h"
 #include "core/robot_problem.h"
 #include "proto/scenario.pb.h"

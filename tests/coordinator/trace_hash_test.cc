@@ -1,0 +1,55 @@
+// Whole-run trace hashes, pinned (STYLE.md, "Determinism": Box2D's own tests assert one
+// fixed state hash). A change that moves one of these must say why in its commit.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "coordinator/simulation.h"
+#include "proto/scenario_generator.h"
+#include "proto/scenario_loader.h"
+
+namespace roverloop::coordinator {
+namespace {
+
+proto::Scenario Load(const std::string& name) {
+  core::StatusOr<proto::Scenario> scenario =
+      proto::LoadScenarioFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/" + name + ".textproto");
+  EXPECT_TRUE(scenario.ok()) << scenario.status().message();
+  return scenario.ok() ? *scenario : proto::Scenario();
+}
+
+std::string HashOf(const proto::Scenario& scenario, const proto::EventScript* script = nullptr) {
+  RunOptions options;
+  options.seed = scenario.seed();
+  GatherEvents(scenario, script, options);
+  core::StatusOr<std::unique_ptr<Simulation>> sim = Simulation::Create(scenario, options);
+  EXPECT_TRUE(sim.ok()) << sim.status().message();
+  if (!sim.ok()) return "";
+  const RunResult result = (*sim)->Run(nullptr);
+  EXPECT_TRUE(result.completed) << result.failure;
+  return result.trace_hash;
+}
+
+TEST(TraceHash, LabSingle) { EXPECT_EQ(HashOf(Load("lab-single")), "80ab4db403a8f8f1"); }
+
+TEST(TraceHash, LabSingleWithItsEventsFile) {
+  core::StatusOr<proto::EventScript> script =
+      proto::LoadEventScriptFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto");
+  ASSERT_TRUE(script.ok()) << script.status().message();
+  EXPECT_EQ(HashOf(Load("lab-single"), &*script), "2dee594b2348a018");
+}
+
+TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "5f638231717b3efb"); }
+
+TEST(TraceHash, ThreeRoverGenerated) {
+  proto::GeneratorOptions options;
+  options.rovers = 3;
+  options.jobs = 9;
+  options.facilities = 4;
+  options.seed = 5;
+  EXPECT_EQ(HashOf(proto::MakeGeneratedScenario(options)), "522e81327e22e0a0");
+}
+
+}  // namespace
+}  // namespace roverloop::coordinator
