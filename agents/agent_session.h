@@ -28,6 +28,9 @@ class AgentSession {
 
   const std::string& rover() const { return rover_; }
   int rover_index() const { return rover_index_; }
+  /// The agent once planned, else null: for tests and tools that inspect an agent in
+  /// their own process, never for the coordinator's loop.
+  const RoverAgent* agent() const { return agent_.get(); }
 
  private:
   AgentSession() = default;

@@ -82,7 +82,7 @@ core::StatusOr<bool> ReschedulingManager::Propagate(const core::Model& model) {
 
 core::SolveResult ReschedulingManager::SolveWithBudget(const core::Model& model, bool iflat) const {
   core::IflatOptions options;
-  options.seed = core::Prng::DeriveSeed(options_.seed, 1000 + static_cast<uint64_t>(repairs_));
+  options.seed = core::Prng::SeedFor(options_.seed, "repair/" + std::to_string(repairs_));
   options.max_fail = iflat ? options_.repair_max_fail : 0;
   options.max_iterations = iflat ? options_.repair_max_iterations : 0;
   options.initial_attempts = options_.repair_restarts;

@@ -52,7 +52,7 @@ struct ReschedulingOptions {
   /// The initial plan's IFLAT budget (core::Solve).
   int64_t plan_max_fail = 200;
   int64_t plan_max_iterations = 5000;
-  /// Seed of every solve; each repair derives its own stream from it.
+  /// Seed of every solve; repair number n draws from Prng::SeedFor(seed, "repair/n").
   uint64_t seed = 1;
 };
 

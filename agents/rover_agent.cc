@@ -1,6 +1,7 @@
 #include "agents/rover_agent.h"
 
 #include <algorithm>
+#include <limits>
 #include <set>
 
 #include "core/random.h"
@@ -24,50 +25,31 @@ std::string Join(const std::vector<std::string>& parts) {
 
 RoverAgent::RoverAgent(const core::RobotProblem& problem, int rover, AgentOptions options,
                        std::vector<int> jobs)
-    : options_(options), jobs_(std::move(jobs)) {
-  const int num_rovers = static_cast<int>(problem.rovers.size());
-  if (rover < 0 || rover >= num_rovers || problem.travel.size() != problem.rovers.size() ||
-      problem.transport_energy.size() != problem.rovers.size()) {
-    status_ = core::Status::Error("rover = " + std::to_string(rover) + ": must be in [0, " +
-                                  std::to_string(num_rovers) +
-                                  ") with a travel and energy matrix per rover");
-    rover = -1;
-  }
-  if (jobs_.empty()) {
-    for (size_t j = 0; j < problem.jobs.size(); ++j) jobs_.push_back(static_cast<int>(j));
-  }
-  std::set<int> seen;
-  for (size_t k = 0; k < jobs_.size() && status_.ok(); ++k) {
-    const int j = jobs_[k];
-    if (j < 0 || j >= static_cast<int>(problem.jobs.size()) || !seen.insert(j).second) {
-      status_ = core::Status::Error("jobs[" + std::to_string(k) + "] = " + std::to_string(j) +
-                                    ": must be a distinct job index in [0, " +
-                                    std::to_string(problem.jobs.size()) + ")");
+    : options_(options), rover_index_(rover) {
+  core::StatusOr<core::RobotProblem> own = core::MakeRoverProblem(problem, rover, jobs);
+  if (own.ok()) {
+    problem_ = std::move(own).value();
+    rover_name_ = problem_.rovers[0].name;
+    for (size_t j = 0; j < problem_.jobs.size(); ++j) {
+      jobs_.push_back(jobs.empty() ? static_cast<int>(j) : jobs[j]);
     }
-  }
-  if (status_.ok()) {
-    // The agent's own problem: its jobs, its rover alone (rover 0), every site and facility.
-    const size_t r = static_cast<size_t>(rover);
-    rover_name_ = problem.rovers[r].name;
-    problem_.name = problem.name;
-    problem_.sites = problem.sites;
-    problem_.facilities = problem.facilities;
-    for (int j : jobs_) problem_.jobs.push_back(problem.jobs[static_cast<size_t>(j)]);
-    problem_.rovers = {problem.rovers[r]};
-    problem_.travel = {problem.travel[r]};
-    problem_.transport_energy = {problem.transport_energy[r]};
     core::StatusOr<core::RobotModel> compiled = core::CompileRobotProblem(problem_);
     if (compiled.ok()) {
       robot_ = std::move(compiled).value();
     } else {
       status_ = compiled.status();
     }
+  } else {
+    status_ = own.status();
+    rover_index_ = -1;
   }
   model_ = robot_.model;
   catalog_ = std::make_unique<ActivityCatalog>(problem_, robot_);
   monitor_ = std::make_unique<ExecutionMonitor>(*catalog_, rover_name_);
   ReschedulingOptions manager = options_;
-  manager.seed = core::Prng::DeriveSeed(options_.seed, static_cast<uint64_t>(std::max(rover, 0)));
+  // The agent's stream is named after its rover: it does not move when rovers are
+  // added, reordered or run elsewhere.
+  manager.seed = core::Prng::SeedFor(options_.seed, "agent/" + rover_name_);
   manager_ = std::make_unique<ReschedulingManager>(manager, catalog_->num_activities());
   report_.rover = rover_name_;
   if (status_.ok()) dispatcher_ = std::make_unique<Dispatcher>(*catalog_, *monitor_, rover_name_);
@@ -265,6 +247,19 @@ std::vector<proto::Command> RoverAgent::Cycle(const proto::Observation& observat
     return {};
   }
   return commands;
+}
+
+core::Time RoverAgent::CalcNextWake(Time now) const {
+  if (!planned_ || report_.done || report_.failed) return -1;
+  const core::Schedule& current = schedule();
+  Time next = std::numeric_limits<Time>::max();
+  for (core::ActivityId a = 0; a < catalog_->num_activities(); ++a) {
+    const ActivityFacts& f = monitor_->facts(a);
+    const size_t i = static_cast<size_t>(a);
+    if (!f.started && i < current.start.size() && current.start[i] > now) next = std::min(next, current.start[i]);
+    if (f.started && !f.done && f.start + f.duration > now) next = std::min(next, f.start + f.duration);
+  }
+  return next == std::numeric_limits<Time>::max() ? -1 : next;
 }
 
 core::Model RoverAgent::MakeExecutedModel() const {

@@ -28,8 +28,8 @@
 namespace roverloop::agents {
 
 /// How an agent plans and repairs: the rescheduling manager's deterministic limits
-/// (whose `seed` is here the run's seed: the agent derives its manager's stream from
-/// (seed, rover index)), and the monitor's battery check.
+/// (whose `seed` is here the run's seed: the agent derives its manager's stream as
+/// Prng::SeedFor(seed, "agent/" + rover name)), and the monitor's battery check.
 struct AgentOptions : ReschedulingOptions {
   /// Compare the sensed battery level with the predicted one while the rover stands at
   /// a site, and add a ghost consumption for any shortfall.
@@ -56,6 +56,12 @@ class RoverAgent {
   /// Observations are expected in increasing time, one per cycle.
   std::vector<proto::Command> Cycle(const proto::Observation& observation);
 
+  /// The earliest time after `now` at which the agent wants to observe even if nothing
+  /// is reported: the scheduled start of an activity not started yet, or the expected
+  /// end of one that runs (to notice an overrun). -1 when there is none, or once done
+  /// or failed. Between such times an agent with no news has nothing to do.
+  core::Time CalcNextWake(core::Time now) const;
+
   /// All jobs delivered (every load and unload done and acknowledged).
   bool done() const { return report_.done; }
   /// The mission stopped; failure() says why in words.
@@ -79,13 +85,15 @@ class RoverAgent {
   /// Actual starts of what has started, scheduled starts of the rest and of the ghosts;
   /// `makespan` is that of MakeExecutedModel().
   core::Schedule MakeExecutedSchedule() const;
-  /// The agent's compiled problem: its jobs only, its rover as rover 0.
+  /// The agent's compiled problem: its jobs only, its rover alone (core::MakeRoverProblem).
   const core::RobotModel& robot_model() const { return robot_; }
   /// The agent's own problem (its jobs, its rover alone), as compiled.
   const core::RobotProblem& problem() const { return problem_; }
   /// Global index of each of the agent's jobs in the problem it was given.
   const std::vector<int>& jobs() const { return jobs_; }
   const std::string& rover_name() const { return rover_name_; }
+  /// The rover's index in the problem the agent was given (-1 when it does not exist).
+  int rover_index() const { return rover_index_; }
 
  private:
   /// Rebuilds the model at `now` and propagates, repairing when needed (or when
@@ -106,6 +114,7 @@ class RoverAgent {
   core::Status status_;
   AgentOptions options_;
   std::string rover_name_;
+  int rover_index_ = -1;
   std::vector<int> jobs_;
   core::RobotProblem problem_;
   core::RobotModel robot_;

@@ -34,6 +34,11 @@ struct RunFlags {
   int64_t step = 1;
 };
 
+std::string StrategyText(const coordinator::RunOptions& options) {
+  return std::string(options.strategy == proto::RepairRecord::GLOBAL ? "global" : "local") +
+         (options.iflat_after_repair ? "+iflat" : "");
+}
+
 nlohmann::ordered_json EventJson(const proto::Event& event) {
   std::string json;
   google::protobuf::util::JsonPrintOptions options;
@@ -42,20 +47,36 @@ nlohmann::ordered_json EventJson(const proto::Event& event) {
   return nlohmann::ordered_json::parse(json, nullptr, false);
 }
 
-// The planned (initial plan) and executed (actual, or still scheduled) schedules of
-// one agent's mission, indexed like its robot model.
-std::pair<core::Schedule, core::Schedule> PlannedAndExecuted(const agents::RoverAgent& agent) {
-  core::Schedule planned, executed;
-  const auto& activities = agent.report().activities;
-  const core::Schedule& current = agent.schedule();
-  for (size_t a = 0; a < activities.size(); ++a) {
-    planned.start.push_back(activities[a].planned_start);
-    executed.start.push_back(activities[a].actual_start >= 0 ? activities[a].actual_start
-                                                             : current.start[a]);
+// One rover's part of a run, rebuilt from its agent's report: its own problem (its
+// jobs, itself alone) compiled as the agent compiled it, and the planned (initial plan)
+// and executed (actual, or still scheduled) schedules, indexed like that model.
+struct RoverRun {
+  core::RobotProblem problem;
+  core::RobotModel robot;
+  core::Schedule planned;
+  core::Schedule executed;
+};
+
+std::optional<RoverRun> MakeRoverRun(const core::RobotProblem& problem, int rover, const proto::AgentReport& report) {
+  std::vector<int> jobs;
+  for (const std::string& name : report.jobs()) {
+    for (size_t j = 0; j < problem.jobs.size(); ++j) {
+      if (problem.jobs[j].name == name) jobs.push_back(static_cast<int>(j));
+    }
   }
-  planned.makespan = core::CalcMakespan(agent.robot_model().model, planned.start);
-  executed.makespan = core::CalcMakespan(agent.robot_model().model, executed.start);
-  return {planned, executed};
+  if (jobs.empty()) return std::nullopt;
+  core::StatusOr<core::RobotProblem> own = core::MakeRoverProblem(problem, rover, jobs);
+  if (!own.ok()) return std::nullopt;
+  core::StatusOr<core::RobotModel> robot = core::CompileRobotProblem(*own);
+  if (!robot.ok() || robot->activities.size() != static_cast<size_t>(report.activities_size())) return std::nullopt;
+  RoverRun run{std::move(own).value(), std::move(robot).value(), {}, {}};
+  for (const proto::ActivityReport& a : report.activities()) {
+    run.planned.start.push_back(a.planned_start());
+    run.executed.start.push_back(a.actual_start() >= 0 ? a.actual_start() : a.scheduled_start());
+  }
+  run.planned.makespan = core::CalcMakespan(run.robot.model, run.planned.start);
+  run.executed.makespan = core::CalcMakespan(run.robot.model, run.executed.start);
+  return run;
 }
 
 void WriteFile(const fs::path& path, const std::string& text) {
@@ -64,11 +85,11 @@ void WriteFile(const fs::path& path, const std::string& text) {
 }
 
 nlohmann::ordered_json MakeReport(const coordinator::Simulation& sim, const coordinator::RunResult& result,
-                                  const proto::Scenario& scenario, const RunFlags& flags, double wall_s) {
+                                  const std::vector<std::optional<RoverRun>>& runs, double wall_s) {
   nlohmann::ordered_json report;
-  report["scenario"] = scenario.name();
+  report["scenario"] = sim.scenario().name();
   report["seed"] = sim.options().seed;
-  report["strategy"] = flags.strategy + (flags.iflat ? "+iflat" : "");
+  report["strategy"] = StrategyText(sim.options());
   report["total_jobs"] = result.total_jobs;
   report["completed_jobs"] = result.completed_jobs;
   report["completed"] = result.completed;
@@ -81,12 +102,11 @@ nlohmann::ordered_json MakeReport(const coordinator::Simulation& sim, const coor
   int latency_count = 0;
   nlohmann::ordered_json activities = nlohmann::ordered_json::array();
   nlohmann::ordered_json battery = nlohmann::ordered_json::array();
-  for (int r = 0; r < sim.num_agents(); ++r) {
-    const agents::RoverAgent& agent = sim.agent(r);
-    const agents::ExecutionReport& rep = agent.report();
-    for (size_t k = 0; k < rep.repairs.size(); ++k) {
-      const proto::RepairRecord& repair = rep.repairs[k];
-      const double ms = k < rep.repair_wall_seconds.size() ? 1000.0 * rep.repair_wall_seconds[k] : 0.0;
+  for (size_t r = 0; r < result.reports.size(); ++r) {
+    const proto::AgentReport& rep = result.reports[r];
+    for (int k = 0; k < rep.repairs_size(); ++k) {
+      const proto::RepairRecord& repair = rep.repairs(k);
+      const double ms = k < rep.repair_wall_seconds_size() ? 1000.0 * rep.repair_wall_seconds(k) : 0.0;
       latency_sum += ms;
       latency_worst = std::max(latency_worst, ms);
       ++latency_count;
@@ -100,30 +120,41 @@ nlohmann::ordered_json MakeReport(const coordinator::Simulation& sim, const coor
                          {"work", repair.work()},
                          {"latency_ms", ms}});
     }
-    const core::RobotModel& robot = agent.robot_model();
-    for (size_t a = 0; a < rep.activities.size(); ++a) {
-      const agents::ActivityExecution& act = rep.activities[a];
-      nlohmann::ordered_json entry =
-          ActivityJson(agent.problem(), robot, static_cast<core::ActivityId>(a), act.actual_start);
-      entry["start"] = act.actual_start >= 0 ? nlohmann::ordered_json(act.actual_start) : nlohmann::ordered_json();
-      entry["end"] = act.actual_end >= 0 ? nlohmann::ordered_json(act.actual_end) : nlohmann::ordered_json();
-      entry["planned_start"] = act.planned_start;
-      entry["planned_end"] = act.planned_end;
-      activities.push_back(std::move(entry));
+    if (runs[r]) {
+      for (int a = 0; a < rep.activities_size(); ++a) {
+        const proto::ActivityReport& act = rep.activities(a);
+        nlohmann::ordered_json entry =
+            ActivityJson(runs[r]->problem, runs[r]->robot, static_cast<core::ActivityId>(a), act.actual_start());
+        entry["start"] = act.actual_start() >= 0 ? nlohmann::ordered_json(act.actual_start()) : nlohmann::ordered_json();
+        entry["end"] = act.actual_end() >= 0 ? nlohmann::ordered_json(act.actual_end()) : nlohmann::ordered_json();
+        entry["planned_start"] = act.planned_start();
+        entry["planned_end"] = act.planned_end();
+        activities.push_back(std::move(entry));
+      }
     }
-    battery.push_back({{"rover", agent.rover_name()},
-                       {"lowest", result.lowest_battery[static_cast<size_t>(r)]},
-                       {"lowest_time", result.lowest_battery_time[static_cast<size_t>(r)]}});
+    battery.push_back({{"rover", rep.rover()},
+                       {"lowest", result.lowest_battery[r]},
+                       {"lowest_time", result.lowest_battery_time[r]}});
   }
   report["repairs"] = std::move(repairs);
   report["repair_latency_ms"] = {{"mean", latency_count > 0 ? latency_sum / latency_count : 0.0},
                                  {"worst", latency_worst}};
   report["activities"] = std::move(activities);
   report["battery"] = std::move(battery);
+  nlohmann::ordered_json jobs = nlohmann::ordered_json::array();
+  for (const coordinator::JobOutcome& job : result.jobs) {
+    jobs.push_back({{"job", job.job}, {"rover", job.rover}, {"delivered", job.delivered}, {"why", job.why}});
+  }
+  report["jobs"] = std::move(jobs);
   nlohmann::ordered_json events = nlohmann::ordered_json::array();
-  for (const proto::Event& e : sim.injected_events()) events.push_back(EventJson(e));
+  for (const proto::Event& e : result.events) events.push_back(EventJson(e));
   report["events"] = std::move(events);
   report["cycles"] = result.cycles;
+  report["observations"] = result.observations;
+  report["messages"] = result.messages;
+  report["message_bytes"] = result.message_bytes;
+  report["agents_lost"] = result.agents_lost;
+  report["agents_rejoined"] = result.agents_rejoined;
   report["real_time_factor"] = wall_s > 0 ? static_cast<double>(result.end_time) / wall_s : 0.0;
   report["trace_hash"] = result.trace_hash;
   return report;
@@ -137,7 +168,7 @@ int RunMission(const RunFlags& flags) {
   }
   coordinator::RunOptions options;
   options.seed = flags.seed.value_or(scenario->seed());
-  options.strategy = flags.strategy == "global" ? agents::RepairStrategy::kGlobal : agents::RepairStrategy::kLocal;
+  options.strategy = flags.strategy == "global" ? proto::RepairRecord::GLOBAL : proto::RepairRecord::LOCAL;
   options.iflat_after_repair = flags.iflat;
   options.step = flags.step;
   std::optional<proto::EventScript> script;
@@ -182,20 +213,23 @@ int RunMission(const RunFlags& flags) {
   trace_file.close();
   if (tty) std::fprintf(stderr, "\r\033[K");
 
-  const nlohmann::ordered_json report = MakeReport(**sim, result, *scenario, flags, wall_s);
+  std::vector<std::optional<RoverRun>> runs;
+  for (size_t r = 0; r < result.reports.size(); ++r) {
+    runs.push_back(MakeRoverRun((*sim)->problem(), static_cast<int>(r), result.reports[r]));
+  }
+  const nlohmann::ordered_json report = MakeReport(**sim, result, runs, wall_s);
   WriteFile(out / "report.json", report.dump(2) + "\n");
-  for (int r = 0; r < (*sim)->num_agents(); ++r) {
-    const agents::RoverAgent& agent = (*sim)->agent(r);
-    const auto [planned, executed] = PlannedAndExecuted(agent);
-    const std::string name = (*sim)->num_agents() == 1 ? "gantt.svg" : "gantt-" + agent.rover_name() + ".svg";
-    WriteFile(out / name, MakeGanttSvg(agent.problem(), agent.robot_model(), planned, &executed,
-                                       scenario->name() + ": planned (faded) and executed, rover " +
-                                           agent.rover_name()));
+  for (size_t r = 0; r < runs.size(); ++r) {
+    if (!runs[r]) continue;
+    const std::string& rover = result.reports[r].rover();
+    const std::string name = runs.size() == 1 ? "gantt.svg" : "gantt-" + rover + ".svg";
+    WriteFile(out / name, MakeGanttSvg(runs[r]->problem, runs[r]->robot, runs[r]->planned, &runs[r]->executed,
+                                       scenario->name() + ": planned (faded) and executed, rover " + rover));
   }
   WriteFile(out / "path.svg", MakePathSvg((*sim)->world(), scenario->name() + ": rover paths"));
 
   std::cout << scenario->name() << ": " << (result.completed ? "completed" : "NOT completed") << " "
-            << result.completed_jobs << "/" << result.total_jobs << " jobs (" << report["strategy"].get<std::string>()
+            << result.completed_jobs << "/" << result.total_jobs << " jobs (" << StrategyText(options)
             << " repair, seed " << options.seed << ")\n";
   if (result.failed) std::cout << "failure: " << result.failure << "\n";
   std::cout << "makespan planned " << result.planned_makespan << ", actual " << result.actual_makespan << "\n";
@@ -262,7 +296,7 @@ int RunReplay(const std::string& path) {
     return 2;
   }
   std::cout << "replay: " << index << " records identical (" << header.scenario_name() << ", seed "
-            << header.seed() << ", " << header.strategy() << ")\n";
+            << header.seed() << ", " << StrategyText(options) << ")\n";
   std::cout << "trace-hash: " << result.trace_hash << "\n";
   return 0;
 }

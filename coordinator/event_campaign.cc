@@ -49,7 +49,7 @@ int64_t Magnitude(core::Prng& prng, int64_t max) { return max <= 1 ? 1 : prng.Un
 std::vector<proto::Event> DrawCampaign(const proto::Scenario& scenario,
                                        const proto::RandomCampaign& campaign, uint64_t seed,
                                        core::Time horizon) {
-  core::Prng prng(core::Prng::DeriveSeed(seed + campaign.seed_offset(), 3));
+  core::Prng prng(core::Prng::SeedFor(seed + campaign.seed_offset(), "coordinator/campaign"));
   std::vector<proto::Event> events;
   if (scenario.jobs_size() > 0) {
     for (core::Time t : Arrivals(prng, campaign.activity_delay_rate(), horizon)) {

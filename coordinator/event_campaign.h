@@ -11,7 +11,7 @@
 namespace roverloop::coordinator {
 
 /// The events of `campaign` over [0, horizon) for `scenario`, in time order. The
-/// stream is Prng(DeriveSeed(seed + campaign.seed_offset, 3)): the same arguments give
+/// stream is Prng(SeedFor(seed + campaign.seed_offset, "coordinator/campaign")): the same arguments give
 /// the same events. Targets: a uniformly drawn job activity (delay, duration change),
 /// facility (breakdown) or rover (capacity, energy loss).
 std::vector<proto::Event> DrawCampaign(const proto::Scenario& scenario,

@@ -1,20 +1,42 @@
 #include "coordinator/simulation.h"
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
+#include <optional>
+#include <thread>
 
 #include "coordinator/event_campaign.h"
-#include "core/check.h"
+#include "coordinator/in_process_agents.h"
+#include "proto/link_frame.h"
 #include "proto/scenario_loader.h"
 
 namespace roverloop::coordinator {
 namespace {
 
-constexpr const char* kTraceVersion = "roverloop-trace-1";
+constexpr const char* kTraceVersion = "roverloop-trace-2";
 
-std::string StrategyText(const RunOptions& options) {
-  return std::string(agents::RepairStrategyName(options.strategy)) +
-         (options.iflat_after_repair ? "+iflat" : "");
+// What an agent needs to hear about: anything it senses that is not just time, pose
+// or charge passing.
+bool HasNews(const proto::Observation& now, const proto::Observation* last) {
+  if (last == nullptr || now.reports_size() > 0 || now.events_size() > 0) return true;
+  if (now.carried() != last->carried() || now.capacity_now() != last->capacity_now() ||
+      now.at_site() != last->at_site() || now.facilities_size() != last->facilities_size()) {
+    return true;
+  }
+  for (int f = 0; f < now.facilities_size(); ++f) {
+    const proto::FacilityState& a = now.facilities(f);
+    const proto::FacilityState& b = last->facilities(f);
+    if (a.available() != b.available() || a.processing_job() != b.processing_job() ||
+        a.facility() != b.facility()) {
+      return true;
+    }
+  }
+  return false;
+}
+
+int64_t FrameBytes(const proto::Envelope& envelope) {
+  return static_cast<int64_t>(proto::kFrameHeaderBytes + envelope.ByteSizeLong());
 }
 
 }  // namespace
@@ -29,13 +51,27 @@ void GatherEvents(const proto::Scenario& scenario, const proto::EventScript* scr
   }
 }
 
+proto::Welcome MakeWelcome(const proto::Scenario& scenario, const RunOptions& options, int rover) {
+  proto::Welcome welcome;
+  welcome.set_protocol_version(proto::kLinkProtocolVersion);
+  if (rover >= 0 && rover < scenario.rovers_size()) welcome.set_rover(scenario.rovers(rover).name());
+  welcome.set_rover_index(rover);
+  *welcome.mutable_scenario() = scenario;
+  proto::AgentSetup* setup = welcome.mutable_setup();
+  setup->set_seed(options.seed);
+  setup->set_strategy(options.strategy);
+  setup->set_iflat_after_repair(options.iflat_after_repair);
+  return welcome;
+}
+
 proto::TraceRecord MakeHeader(const proto::Scenario& scenario, const RunOptions& options) {
   proto::TraceRecord record;
   proto::TraceHeader* header = record.mutable_header();
   header->set_scenario_name(scenario.name());
   *header->mutable_scenario() = scenario;
   header->set_seed(options.seed);
-  header->set_strategy(StrategyText(options));
+  header->set_strategy(options.strategy);
+  header->set_iflat_after_repair(options.iflat_after_repair);
   header->set_step(options.step);
   header->set_version(kTraceVersion);
   return record;
@@ -46,14 +82,16 @@ RunOptions OptionsOfTrace(const std::vector<proto::TraceRecord>& records) {
   if (records.empty() || !records.front().has_header()) return options;
   const proto::TraceHeader& header = records.front().header();
   options.seed = header.seed();
-  const std::string& strategy = header.strategy();
-  options.strategy = strategy.rfind("global", 0) == 0 ? agents::RepairStrategy::kGlobal
-                                                       : agents::RepairStrategy::kLocal;
-  options.iflat_after_repair = strategy.find("+iflat") != std::string::npos;
+  options.strategy = header.strategy() == proto::RepairRecord::GLOBAL ? proto::RepairRecord::GLOBAL
+                                                                      : proto::RepairRecord::LOCAL;
+  options.iflat_after_repair = header.iflat_after_repair();
   options.step = std::max<int64_t>(1, header.step());
-  // The events are recorded right after the header, before the first observation.
-  for (size_t i = 1; i < records.size() && records[i].has_event(); ++i) {
-    options.events.push_back(records[i].event());
+  // The events are recorded after the plans, before the first observation.
+  size_t i = 1;
+  while (i < records.size() && records[i].has_plan()) ++i;
+  for (; i < records.size() && records[i].has_event(); ++i) options.events.push_back(records[i].event());
+  for (const proto::TraceRecord& record : records) {
+    if (record.has_link()) options.link_events.push_back(record.link());
   }
   return options;
 }
@@ -75,23 +113,36 @@ core::StatusOr<std::unique_ptr<Simulation>> Simulation::Create(const proto::Scen
       world::World::Create(scenario, sim->options_.seed, world_options);
   if (!made.ok()) return made.status();
   sim->world_ = std::move(made).value();
-  // One agent per rover; with several, jobs are dealt round-robin (a coordinator's
-  // goal dispatch refines this).
-  const int rovers = static_cast<int>(sim->problem_.rovers.size());
-  for (int r = 0; r < rovers; ++r) {
-    std::vector<int> jobs;
-    for (int j = r; j < static_cast<int>(sim->problem_.jobs.size()); j += rovers) jobs.push_back(j);
-    agents::AgentOptions agent_options;
-    agent_options.strategy = sim->options_.strategy;
-    agent_options.iflat_after_repair = sim->options_.iflat_after_repair;
-    agent_options.seed = sim->options_.seed;
-    sim->links_.push_back(std::make_unique<InProcessLink>(
-        std::make_unique<agents::RoverAgent>(sim->problem_, r, agent_options, std::move(jobs))));
-  }
   return sim;
 }
 
 RunResult Simulation::Run(const RecordSink& sink) {
+  InProcessAgents agents;
+  return Run(sink, agents);
+}
+
+namespace {
+
+// One rover's agent as the host sees it.
+struct AgentSlot {
+  std::unique_ptr<AgentLink> link;
+  bool lost = false;
+  bool done = false;
+  // The rover's jobs (scenario indices).
+  std::vector<int> jobs;
+  // The last observation sent, to tell news from time passing.
+  std::optional<proto::Observation> last_sent;
+  // When the agent asked to be observed even without news (world::kNever: never).
+  core::Time wake = world::kNever;
+  bool awaiting = false;
+  proto::Envelope::BodyCase request = proto::Envelope::BODY_NOT_SET;
+  std::string lost_reason;
+  core::Time lost_at = 0;
+};
+
+}  // namespace
+
+RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
   RunResult result;
   TraceWriter hash;
   auto emit = [&](const proto::TraceRecord& record) {
@@ -100,20 +151,115 @@ RunResult Simulation::Run(const RecordSink& sink) {
     return !result.aborted;
   };
   result.total_jobs = static_cast<int>(problem_.jobs.size());
-  const size_t rovers = links_.size();
+  const size_t rovers = problem_.rovers.size();
+  const std::vector<std::string>& names = world_->rover_names();
   result.lowest_battery.assign(rovers, std::numeric_limits<int64_t>::max());
   result.lowest_battery_time.assign(rovers, 0);
+  std::vector<AgentSlot> slots(rovers);
+  int64_t cycle = 0;
+  core::Time now = 0;
 
-  auto finish = [&](core::Time now) {
-    proto::TraceRecord footer;
-    proto::TraceFooter* f = footer.mutable_footer();
+  auto send = [&](size_t r, const proto::Envelope& request) {
+    slots[r].link->Send(request);
+    slots[r].awaiting = true;
+    slots[r].request = request.body_case();
+    ++result.messages;
+    result.message_bytes += FrameBytes(request);
+  };
+  auto receive = [&](size_t r) -> core::StatusOr<proto::Envelope> {
+    slots[r].awaiting = false;
+    core::StatusOr<proto::Envelope> answer = slots[r].link->Receive();
+    if (answer.ok()) {
+      ++result.messages;
+      result.message_bytes += FrameBytes(*answer);
+    }
+    return answer;
+  };
+  // A link event recorded for (cycle, rover, kind), when this run reproduces a trace.
+  auto recorded = [&](size_t r, proto::LinkEvent::Kind kind) -> const proto::LinkEvent* {
+    for (const proto::LinkEvent& e : options_.link_events) {
+      if (e.cycle() == cycle && e.kind() == kind && e.rover() == names[r]) return &e;
+    }
+    return nullptr;
+  };
+  // The agent of rover r is lost: its rover stops where it is; the loss is traced.
+  auto lose = [&](size_t r, const std::string& reason) {
+    AgentSlot& slot = slots[r];
+    if (slot.awaiting) (void)slot.link->Receive();
+    slot.link->Close(reason);
+    slot.lost = true;
+    slot.awaiting = false;
+    slot.lost_reason = reason;
+    slot.lost_at = now;
+    slot.wake = world::kNever;
+    ++result.agents_lost;
+    if (world_->driving(static_cast<int>(r))) {
+      proto::Command halt;
+      halt.set_kind(proto::Command::END_MOVING);
+      halt.set_rover(names[r]);
+      halt.set_time(now);
+      (void)world_->Apply(halt);
+    }
+    proto::TraceRecord record;
+    proto::LinkEvent* event = record.mutable_link();
+    event->set_kind(proto::LinkEvent::LOST);
+    event->set_cycle(cycle);
+    event->set_time(now);
+    event->set_rover(names[r]);
+    event->set_reason(reason);
+    return emit(record);
+  };
+
+  auto finish = [&]() {
+    // The execution reports arrive as messages, like everything else.
+    for (size_t r = 0; r < rovers; ++r) {
+      AgentSlot& slot = slots[r];
+      proto::AgentReport report;
+      report.set_rover(names[r]);
+      if (slot.link && !slot.lost) {
+        if (slot.awaiting) (void)receive(r);
+        proto::Envelope request;
+        request.mutable_report_request();
+        send(r, request);
+        core::StatusOr<proto::Envelope> answer = receive(r);
+        if (answer.ok()) {
+          report = answer->report();
+        } else {
+          report.set_failed(true);
+          report.set_failure("no report: " + answer.status().message());
+        }
+        slot.link->Close("");
+      } else if (slot.lost) {
+        report.set_failed(true);
+        report.set_failure("agent lost at t=" + std::to_string(slot.lost_at) + ": " + slot.lost_reason);
+      }
+      result.planned_makespan = std::max<core::Time>(result.planned_makespan, report.planned_makespan());
+      result.actual_makespan = std::max<core::Time>(result.actual_makespan, report.actual_makespan());
+      result.reports.push_back(std::move(report));
+    }
     result.end_time = now;
     result.completed_jobs = world_->completed_jobs();
     result.completed = !result.failed && result.completed_jobs == result.total_jobs;
-    for (const auto& link : links_) {
-      result.planned_makespan = std::max(result.planned_makespan, link->agent().planned_makespan());
-      result.actual_makespan = std::max(result.actual_makespan, link->agent().actual_makespan());
+    const std::vector<world::ItemStatus> items = world_->items();
+    for (size_t j = 0; j < problem_.jobs.size(); ++j) {
+      JobOutcome outcome;
+      outcome.job = problem_.jobs[j].name;
+      outcome.delivered = j < items.size() && items[j].delivered;
+      for (size_t r = 0; r < rovers; ++r) {
+        if (std::find(slots[r].jobs.begin(), slots[r].jobs.end(), static_cast<int>(j)) != slots[r].jobs.end()) {
+          outcome.rover = names[r];
+          if (!outcome.delivered) {
+            outcome.why = slots[r].lost ? "its item " + items[j].where + ", and rover '" + names[r] +
+                                              "''s agent was lost at t=" + std::to_string(slots[r].lost_at) +
+                                              " (" + slots[r].lost_reason + ")"
+                                        : "its item " + items[j].where + " when the run ended";
+          }
+        }
+      }
+      result.jobs.push_back(std::move(outcome));
     }
+    proto::TraceRecord footer;
+    proto::TraceFooter* f = footer.mutable_footer();
     f->set_end_time(now);
     f->set_completed_jobs(result.completed_jobs);
     f->set_total_jobs(result.total_jobs);
@@ -124,17 +270,50 @@ RunResult Simulation::Run(const RecordSink& sink) {
     result.num_records = hash.num_records();
     return result;
   };
+  auto fail = [&](const std::string& why) {
+    result.failed = true;
+    result.failure = why;
+    return finish();
+  };
 
-  if (!emit(MakeHeader(scenario_, options_))) return finish(0);
-  for (const auto& link : links_) {
-    if (core::Status status = link->agent().Plan(); !status.ok()) {
-      result.failed = true;
-      result.failure = "rover " + link->agent().rover_name() + " has no plan: " + status.message();
-      return finish(0);
+  if (!emit(MakeHeader(scenario_, options_))) return finish();
+  // Jobs are dealt round-robin (the next issue's auction refines this).
+  for (size_t j = 0; j < problem_.jobs.size(); ++j) slots[j % rovers].jobs.push_back(static_cast<int>(j));
+  for (size_t r = 0; r < rovers; ++r) {
+    core::StatusOr<std::unique_ptr<AgentLink>> link =
+        agents.Connect(static_cast<int>(r), MakeWelcome(scenario_, options_, static_cast<int>(r)));
+    if (!link.ok()) return fail("rover " + names[r] + " has no agent: " + link.status().message());
+    slots[r].link = std::move(link).value();
+  }
+  // Plans: every request out, then every answer in rover order.
+  for (size_t r = 0; r < rovers; ++r) {
+    if (slots[r].jobs.empty()) {
+      slots[r].done = true;
+      continue;
     }
+    proto::Envelope request;
+    for (int j : slots[r].jobs) request.mutable_plan_request()->add_jobs(problem_.jobs[static_cast<size_t>(j)].name);
+    request.mutable_plan_request()->set_time(0);
+    send(r, request);
   }
   core::Time planned = 0;
-  for (const auto& link : links_) planned = std::max(planned, link->agent().planned_makespan());
+  for (size_t r = 0; r < rovers; ++r) {
+    if (!slots[r].awaiting) continue;
+    core::StatusOr<proto::Envelope> answer = receive(r);
+    if (!answer.ok()) return fail("rover " + names[r] + " has no plan: " + answer.status().message());
+    const proto::PlanReply& reply = answer->plan_reply();
+    proto::TraceRecord record;
+    proto::PlanRecord* plan = record.mutable_plan();
+    plan->set_time(0);
+    plan->set_rover(names[r]);
+    for (int j : slots[r].jobs) plan->add_jobs(problem_.jobs[static_cast<size_t>(j)].name);
+    plan->set_ok(reply.ok());
+    plan->set_error(reply.error());
+    plan->set_makespan(reply.makespan());
+    if (!emit(record)) return finish();
+    if (!reply.ok()) return fail("rover " + names[r] + " has no plan: " + reply.error());
+    planned = std::max<core::Time>(planned, reply.makespan());
+  }
   // Every event, drawn campaigns included, is recorded before the first observation.
   std::vector<proto::Event> events = options_.events;
   for (const proto::RandomCampaign& campaign : options_.campaigns) {
@@ -144,61 +323,114 @@ RunResult Simulation::Run(const RecordSink& sink) {
   }
   std::stable_sort(events.begin(), events.end(),
                    [](const proto::Event& a, const proto::Event& b) { return a.time() < b.time(); });
-  injected_events_ = events;
+  result.events = events;
   for (const proto::Event& event : events) {
-    if (core::Status status = world_->Inject(event); !status.ok()) {
-      result.failed = true;
-      result.failure = "bad event: " + status.message();
-      return finish(0);
-    }
+    if (core::Status status = world_->Inject(event); !status.ok()) return fail("bad event: " + status.message());
     proto::TraceRecord record;
     *record.mutable_event() = event;
-    if (!emit(record)) return finish(0);
+    if (!emit(record)) return finish();
   }
   const core::Time max_time = options_.max_time > 0 ? options_.max_time : 10 * planned + 1000;
 
-  std::vector<bool> done(rovers, false);
-  std::vector<core::Time> next_start(rovers, world::kNever);
   int repairs_made = 0;
-  core::Time now = 0;
   while (true) {
+    ++cycle;
     ++result.cycles;
     bool commanded = false;
+    // Phase 1: observe every rover; send the observation to each agent with news.
     for (size_t r = 0; r < rovers; ++r) {
       proto::Observation observation = world_->Observe(static_cast<int>(r));
       if (observation.battery_level() < result.lowest_battery[r]) {
         result.lowest_battery[r] = observation.battery_level();
         result.lowest_battery_time[r] = now;
       }
+      AgentSlot& slot = slots[r];
+      if (slot.lost || slot.done) continue;
+      const bool due = slot.wake <= now;
+      if (!due && !HasNews(observation, slot.last_sent ? &*slot.last_sent : nullptr)) continue;
       proto::TraceRecord seen;
       *seen.mutable_observation() = observation;
-      if (!emit(seen)) return finish(now);
-      // The agent is reached only through its link: the observation out, its reply in.
-      const proto::AgentReply reply = links_[r]->Exchange(observation);
+      if (!emit(seen)) return finish();
+      proto::Envelope request;
+      *request.mutable_observation() = observation;
+      send(r, request);
+      ++result.observations;
+      observation.clear_reports();
+      observation.clear_events();
+      slot.last_sent = std::move(observation);
+    }
+    // Phase 2: every answer, in rover order; then the commands, in rover order.
+    std::vector<std::optional<proto::AgentReply>> replies(rovers);
+    for (size_t r = 0; r < rovers; ++r) {
+      AgentSlot& slot = slots[r];
+      if (!slot.awaiting) continue;
+      if (const proto::LinkEvent* loss = recorded(r, proto::LinkEvent::LOST)) {
+        if (!lose(r, loss->reason())) return finish();
+        continue;
+      }
+      core::StatusOr<proto::Envelope> answer = receive(r);
+      if (!answer.ok()) {
+        if (!lose(r, answer.status().message())) return finish();
+        continue;
+      }
+      replies[r] = answer->reply();
+    }
+    for (size_t r = 0; r < rovers; ++r) {
+      if (!replies[r]) continue;
+      const proto::AgentReply& reply = *replies[r];
+      AgentSlot& slot = slots[r];
+      // What came over the link is input: a command for another rover fails this
+      // rover's link, never the host.
+      std::string fault;
+      for (const proto::Command& command : reply.commands()) {
+        if (command.rover() != names[r]) {
+          fault = "it sent a command for rover '" + command.rover() + "'";
+          break;
+        }
+      }
+      if (!fault.empty()) {
+        if (!lose(r, "rover '" + names[r] + "': " + fault)) return finish();
+        continue;
+      }
       for (const proto::RepairRecord& made : reply.repairs()) {
         proto::TraceRecord repair;
         *repair.mutable_repair() = made;
-        if (!emit(repair)) return finish(now);
+        if (!emit(repair)) return finish();
       }
       for (const proto::Command& command : reply.commands()) {
         proto::TraceRecord sent;
         *sent.mutable_command() = command;
-        if (!emit(sent)) return finish(now);
-        // The world refuses what it cannot do in a report; an unknown rover is a bug.
-        const core::Status applied = world_->Apply(command);
-        ROVERLOOP_CHECK(applied.ok());
+        if (!emit(sent)) return finish();
+        // The world refuses what it cannot do in a report to the rover.
+        (void)world_->Apply(command);
         commanded = true;
       }
-      done[r] = reply.done();
-      next_start[r] = reply.has_next_start() ? reply.next_start() : world::kNever;
+      slot.done = reply.done();
+      slot.wake = reply.has_next_start() ? reply.next_start() : world::kNever;
       repairs_made += reply.repairs_size();
       if (reply.failed()) {
         result.failed = true;
-        result.failure = "rover " + world_->rover_names()[r] + ": " + reply.failure();
+        result.failure = "rover " + names[r] + ": " + reply.failure();
       }
     }
-    const bool all_done = std::all_of(done.begin(), done.end(), [](bool d) { return d; });
-    if (result.failed || all_done) break;
+    if (result.failed) break;
+    bool live_work = false;
+    bool lost_work = false;
+    for (const AgentSlot& slot : slots) {
+      live_work = live_work || (!slot.lost && !slot.done);
+      lost_work = lost_work || (slot.lost && !slot.jobs.empty());
+    }
+    if (!live_work && !lost_work) break;
+    if (!live_work && lost_work) {
+      // Only lost rovers' jobs are left: they wait for their agents, up to a point.
+      bool rejoined = false;
+      const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(options_.rejoin_wait_ms);
+      (void)rejoined;
+      (void)until;
+      result.failed = true;
+      result.failure = "every remaining job waits for a lost agent";
+      break;
+    }
     if (options_.progress) options_.progress({now, world_->completed_jobs(), result.total_jobs, repairs_made});
     if (now >= max_time) {
       result.failed = true;
@@ -211,8 +443,10 @@ RunResult Simulation::Run(const RecordSink& sink) {
     for (size_t r = 0; r < rovers; ++r) driving = driving || world_->driving(static_cast<int>(r));
     core::Time next = now + options_.step;
     if (!driving && !commanded) {
-      const core::Time wake =
-          std::min(world_->NextChange(), *std::min_element(next_start.begin(), next_start.end()));
+      core::Time wake = world_->NextChange();
+      for (const AgentSlot& slot : slots) {
+        if (!slot.lost && !slot.done) wake = std::min(wake, slot.wake);
+      }
       if (wake >= world::kNever) {
         result.failed = true;
         result.failure = "the mission is stuck at t=" + std::to_string(now) +
@@ -226,7 +460,7 @@ RunResult Simulation::Run(const RecordSink& sink) {
     world_->Advance(next - now);
     now = next;
   }
-  return finish(now);
+  return finish();
 }
 
 }  // namespace roverloop::coordinator

@@ -1,13 +1,19 @@
 #pragma once
-/// The simulation host (DESIGN.md, "The SPA loop"): it owns the world and the clock,
-/// runs one agent per rover over an in-process link (AgentLink: observations out,
-/// replies in, as bytes), injects the exogenous events, and
-/// records every command, observation, event and repair as the run's trace.
+/// The simulation host (DESIGN.md, "The SPA loop", "Many rovers"): it owns the world
+/// and the clock, reaches one agent per rover through an AgentLink (in this process,
+/// on a thread pool or over TCP: the same messages), injects the exogenous events, and
+/// records every plan, observation, command, event, repair and link event as the run's
+/// trace.
 ///
-/// The clock advances in fixed integer steps; when no rover drives and no command was
-/// just issued, it jumps to the next time anything can change (an arm action or process
-/// ends, an event falls due, an agent's next scheduled start), so waiting to recharge
-/// costs no work. A run is a function of (scenario, options): same trace, same hash.
+/// Conservative lockstep: each cycle the host observes every rover, sends the
+/// observation to each agent that has news (reports, events, a changed facility or
+/// load, or a time it asked to be woken at), waits for every answer, and only then
+/// applies the commands, in rover order. So nothing depends on which agent answers
+/// first, and a run gives the same trace in every layout. The clock advances in fixed
+/// integer steps; when no rover drives and no command was just issued, it jumps to the
+/// next time anything can change. A run is a function of (scenario, options) and of
+/// the link events (losses and rejoins) that happened: those are traced, so a replay
+/// reproduces them.
 
 #include <cstdint>
 #include <functional>
@@ -15,10 +21,10 @@
 #include <string>
 #include <vector>
 
-#include "agents/rover_agent.h"
-#include "coordinator/inprocess_link.h"
+#include "coordinator/agent_link.h"
 #include "coordinator/trace.h"
 #include "core/robot_problem.h"
+#include "proto/link.pb.h"
 #include "proto/scenario.pb.h"
 #include "world/world.h"
 
@@ -36,7 +42,7 @@ struct RunProgress {
 struct RunOptions {
   /// Seed of the world's slips and of the agents' searches.
   uint64_t seed = 1;
-  agents::RepairStrategy strategy = agents::RepairStrategy::kLocal;
+  proto::RepairRecord::Strategy strategy = proto::RepairRecord::LOCAL;
   /// Run IFLAT within the agents' work budget after each repair.
   bool iflat_after_repair = false;
   /// The clock's step, time units (>= 1).
@@ -50,7 +56,23 @@ struct RunOptions {
   /// Stop with a failure when the mission has not finished by this time (0: ten times
   /// the planned makespan plus 1000).
   core::Time max_time = 0;
+  /// Link events to reproduce at their cycles (a replay's, from the trace) instead of
+  /// watching the links for them.
+  std::vector<proto::LinkEvent> link_events;
+  /// When only lost rovers' jobs are left, wait this long (wall milliseconds) for one
+  /// of their agents to join again before the run ends without them.
+  int64_t rejoin_wait_ms = 0;
   std::function<void(const RunProgress&)> progress;
+};
+
+/// What became of one job.
+struct JobOutcome {
+  std::string job;
+  bool delivered = false;
+  /// The rover it was last given to.
+  std::string rover;
+  /// Why it was not delivered (empty when it was).
+  std::string why;
 };
 
 /// The outcome of a run.
@@ -67,6 +89,21 @@ struct RunResult {
   /// Per rover: the lowest battery level sensed and when.
   std::vector<int64_t> lowest_battery;
   std::vector<core::Time> lowest_battery_time;
+  /// Per rover, in rover order: the agent's execution report, as it sent it at the end
+  /// (a lost agent's holds its rover's name and says it was lost).
+  std::vector<proto::AgentReport> reports;
+  /// Per job, in scenario order.
+  std::vector<JobOutcome> jobs;
+  /// Every injected event (the given ones and the campaigns' draws), in time order.
+  std::vector<proto::Event> events;
+  /// Link traffic: requests sent and answers received, and their bytes (frames).
+  int64_t messages = 0;
+  int64_t message_bytes = 0;
+  /// Observations sent (one per agent with news per cycle).
+  int64_t observations = 0;
+  /// Agents lost and rejoined during the run.
+  int agents_lost = 0;
+  int agents_rejoined = 0;
   /// The trace's hash (16 hex digits) and record count.
   std::string trace_hash;
   int64_t num_records = 0;
@@ -82,6 +119,10 @@ using RecordSink = std::function<bool(const proto::TraceRecord&)>;
 void GatherEvents(const proto::Scenario& scenario, const proto::EventScript* script,
                   RunOptions& options);
 
+/// The Welcome of rover `rover` (an index of the scenario's rovers) for a run of
+/// `scenario` with `options`: all an agent needs, in whatever process it runs.
+proto::Welcome MakeWelcome(const proto::Scenario& scenario, const RunOptions& options, int rover);
+
 class Simulation {
  public:
   /// A run of `scenario` (valid, as the loader returns it). Errors: the robot problem
@@ -89,20 +130,17 @@ class Simulation {
   static core::StatusOr<std::unique_ptr<Simulation>> Create(const proto::Scenario& scenario,
                                                             RunOptions options);
 
-  /// Runs the mission to its end (all jobs delivered, a failure, or max_time); every
-  /// record goes to `sink` (may be empty) and into the hash.
+  /// Runs the mission to its end (all jobs delivered, a failure, or max_time) with the
+  /// agents `agents` connects; every record goes to `sink` (may be empty) and into
+  /// the hash. Call once.
+  RunResult Run(const RecordSink& sink, AgentConnector& agents);
+  /// As Run(sink, agents) with every agent in this process, on this thread.
   RunResult Run(const RecordSink& sink);
 
   const world::World& world() const { return *world_; }
   const core::RobotProblem& problem() const { return problem_; }
-  int num_agents() const { return static_cast<int>(links_.size()); }
-  /// Rover `rover`'s agent, for reports after the run (the loop reaches it only through
-  /// its link).
-  const agents::RoverAgent& agent(int rover) const { return links_[static_cast<size_t>(rover)]->agent(); }
+  const proto::Scenario& scenario() const { return scenario_; }
   const RunOptions& options() const { return options_; }
-  /// Every event the run injected (the given ones and the campaigns' draws), in time
-  /// order; filled by Run().
-  const std::vector<proto::Event>& injected_events() const { return injected_events_; }
 
  private:
   Simulation() = default;
@@ -111,15 +149,14 @@ class Simulation {
   RunOptions options_;
   core::RobotProblem problem_;
   std::unique_ptr<world::World> world_;
-  std::vector<std::unique_ptr<InProcessLink>> links_;
-  std::vector<proto::Event> injected_events_;
 };
 
 /// The header record of a run of `scenario` with `options`.
 proto::TraceRecord MakeHeader(const proto::Scenario& scenario, const RunOptions& options);
 
-/// The options a trace was recorded with (seed, strategy, step, and every event it
-/// injected, campaigns already drawn), from its header and event records.
+/// The options a trace was recorded with (seed, strategy, step, every event it
+/// injected, campaigns already drawn, and its link events), from its header, event and
+/// link records.
 RunOptions OptionsOfTrace(const std::vector<proto::TraceRecord>& records);
 
 }  // namespace roverloop::coordinator

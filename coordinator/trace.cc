@@ -11,16 +11,12 @@
 namespace roverloop::coordinator {
 
 void TraceHash::Add(const proto::TraceRecord& record) {
-  const std::string bytes = record.SerializeAsString();
-  for (unsigned char c : bytes) {
-    hash_ ^= c;
-    hash_ *= 0x100000001b3ULL;
-  }
+  hash_.Add(record.SerializeAsString());
 }
 
 std::string TraceHash::hex() const {
   char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(hash_));
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(hash_.value()));
   return buffer;
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/fnv1a.h"
 #include "core/status.h"
 #include "proto/spa.pb.h"
 
@@ -21,12 +22,12 @@ namespace roverloop::coordinator {
 class TraceHash {
  public:
   void Add(const proto::TraceRecord& record);
-  uint64_t value() const { return hash_; }
+  uint64_t value() const { return hash_.value(); }
   /// As 16 lowercase hex digits.
   std::string hex() const;
 
  private:
-  uint64_t hash_ = 0xcbf29ce484222325ULL;
+  core::Fnv1a hash_;
 };
 
 /// Writes records to a stream (length-delimited) and hashes them; with no stream it

@@ -5,6 +5,9 @@
 
 #include <cstdint>
 #include <random>
+#include <string_view>
+
+#include "core/fnv1a.h"
 
 namespace roverloop::core {
 
@@ -20,6 +23,13 @@ class Prng {
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
     return z ^ (z >> 31);
+  }
+
+  /// The seed of the stream named `name` (e.g. "agent/r1") of a run seeded with
+  /// `seed`: DeriveSeed over the name's FNV-1a hash. Streams are named, never numbered
+  /// by index or offset, so adding a rover or a component moves no other stream.
+  static uint64_t SeedFor(uint64_t seed, std::string_view name) {
+    return DeriveSeed(seed, Fnv1a::Of(name));
   }
 
   uint64_t Next() { return engine_(); }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/model.h"
+#include "core/status.h"
 
 namespace roverloop::core {
 
@@ -72,5 +73,11 @@ struct RobotProblem {
   std::vector<std::vector<std::vector<Time>>> travel;
   std::vector<std::vector<std::vector<int64_t>>> transport_energy;
 };
+
+/// The problem of one rover alone: every site and facility of `problem`, the jobs whose
+/// indices are in `jobs` (in that order; empty: every job), and rover `rover` as its
+/// only rover, with its travel and energy matrices. Errors: a rover or job index out of
+/// range, a repeated job, matrices that do not match the rovers.
+StatusOr<RobotProblem> MakeRoverProblem(const RobotProblem& problem, int rover, const std::vector<int>& jobs);
 
 }  // namespace roverloop::core

@@ -7,34 +7,22 @@
 
 #include "core/check.h"
 #include "proto/scenario_loader.h"
+#include "core/fnv1a.h"
 #include "proto/scenario_validator.h"
 #include "world/world_state.h"
 
 namespace roverloop::world {
 namespace {
 
-// FNV-1a over a name: the stable id of a rover's slip stream.
-uint64_t NameId(const std::string& text) {
-  uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ULL;
-  return h;
-}
-
 // Mixes 64-bit words into a hash, order-sensitive.
 class Hasher {
  public:
-  void Add(int64_t v) {
-    uint64_t x = static_cast<uint64_t>(v);
-    for (int i = 0; i < 8; ++i) {
-      h_ = (h_ ^ (x & 0xff)) * 0x100000001b3ULL;
-      x >>= 8;
-    }
-  }
+  void Add(int64_t v) { h_.AddWord(static_cast<uint64_t>(v)); }
   void AddRounded(double v, double scale) { Add(std::llround(v * scale)); }
-  uint64_t value() const { return h_; }
+  uint64_t value() const { return h_.value(); }
 
  private:
-  uint64_t h_ = 0xcbf29ce484222325ULL;
+  core::Fnv1a h_;
 };
 
 }  // namespace
@@ -95,7 +83,7 @@ World::Impl::Impl(const proto::Scenario& scenario, uint64_t seed, WorldOptions o
   for (const proto::Rover& r : scenario.rovers()) {
     rover_index[r.name()] = static_cast<int>(rovers.size());
     rover_names.push_back(r.name());
-    RoverTruth rover(core::Prng::DeriveSeed(seed, NameId("world/slip/" + r.name())));
+    RoverTruth rover(core::Prng::SeedFor(seed, "world/slip/" + r.name()));
     rover.name = r.name();
     rover.speed = r.speed();
     rover.turn_rate = proto::TurnRateOf(r);
@@ -486,5 +474,31 @@ int World::completed_jobs() const {
   return n;
 }
 int World::job_count() const { return static_cast<int>(impl_->jobs.size()); }
+
+std::vector<ItemStatus> World::items() const {
+  std::vector<ItemStatus> out;
+  for (const JobTruth& job : impl_->jobs) {
+    ItemStatus& item = out.emplace_back();
+    item.job = job.name;
+    item.operations_done = job.ops_done;
+    item.delivered = job.Delivered();
+    item.busy = job.busy;
+    switch (job.place) {
+      case ItemPlace::kOnRover:
+        item.on_board = impl_->rovers[static_cast<size_t>(job.rover)].name;
+        item.where = "is on board '" + item.on_board + "'";
+        break;
+      case ItemPlace::kInFacility:
+        item.in_facility = impl_->facilities[static_cast<size_t>(job.facility)].info.name;
+        item.where = "is in '" + item.in_facility + "'";
+        break;
+      case ItemPlace::kAtSite:
+        item.at_site = impl_->sites[static_cast<size_t>(job.site)].name;
+        item.where = (item.delivered ? "was delivered to '" : "lies at '") + item.at_site + "'";
+        break;
+    }
+  }
+  return out;
+}
 
 }  // namespace roverloop::world

@@ -95,6 +95,25 @@ struct FacilityInfo {
   int site = 0;
 };
 
+/// Where one job's item is and how far it has come.
+struct ItemStatus {
+  std::string job;
+  /// Operations of the job done so far.
+  int operations_done = 0;
+  /// At its destination with every operation done.
+  bool delivered = false;
+  /// Where it is, in words: "lies at 'store_in'", "is on board 'r1'", "is in 'lab2'".
+  std::string where;
+  /// The rover carrying it (empty when none).
+  std::string on_board;
+  /// The site it lies at (empty when on board or in a facility).
+  std::string at_site;
+  /// The facility holding it (empty when none).
+  std::string in_facility;
+  /// An arm is loading or unloading it now.
+  bool busy = false;
+};
+
 /// Tunables of the simulation; the defaults are the reference settings (traces and
 /// state hashes are stated for them).
 struct WorldOptions {
@@ -203,6 +222,8 @@ class World {
   int completed_jobs() const;
   /// Number of jobs.
   int job_count() const;
+  /// Every job's item, in scenario order.
+  std::vector<ItemStatus> items() const;
 
  private:
   struct Impl;

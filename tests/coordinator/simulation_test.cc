@@ -11,13 +11,19 @@
 #include <utility>
 #include <vector>
 
+#include "coordinator/in_process_agents.h"
+#include "core/check.h"
 #include "core/validator.h"
 #include "proto/scenario_loader.h"
 
 namespace roverloop::coordinator {
 namespace {
 
-using agents::RepairStrategy;
+using Strategy = proto::RepairRecord::Strategy;
+constexpr Strategy kLocal = proto::RepairRecord::LOCAL;
+constexpr Strategy kGlobal = proto::RepairRecord::GLOBAL;
+
+std::string StrategyName(Strategy strategy) { return strategy == kGlobal ? "global" : "local"; }
 
 proto::Scenario Load(const std::string& name) {
   core::StatusOr<proto::Scenario> scenario =
@@ -28,6 +34,8 @@ proto::Scenario Load(const std::string& name) {
 
 struct RecordedRun {
   std::unique_ptr<Simulation> sim;
+  // The agents ran in this process: the tests look into them after the run.
+  std::unique_ptr<InProcessAgents> agents = std::make_unique<InProcessAgents>();
   RunResult result;
   std::vector<proto::TraceRecord> records;
 };
@@ -38,14 +46,16 @@ RecordedRun RunScenario(const proto::Scenario& scenario, RunOptions options) {
   EXPECT_TRUE(made.ok()) << made.status().message();
   if (!made.ok()) return run;
   run.sim = std::move(made).value();
-  run.result = run.sim->Run([&run](const proto::TraceRecord& record) {
-    run.records.push_back(record);
-    return true;
-  });
+  run.result = run.sim->Run(
+      [&run](const proto::TraceRecord& record) {
+        run.records.push_back(record);
+        return true;
+      },
+      *run.agents);
   return run;
 }
 
-RunOptions Options(RepairStrategy strategy, std::vector<proto::Event> events = {}, uint64_t seed = 1) {
+RunOptions Options(Strategy strategy, std::vector<proto::Event> events = {}, uint64_t seed = 1) {
   RunOptions options;
   options.strategy = strategy;
   options.seed = seed;
@@ -106,9 +116,15 @@ proto::Event EnergyLoss(core::Time time, int64_t amount) {
 
 // The executed schedule satisfies every constraint of the executed model: facilities,
 // the arm, the carrying capacity, and the battery never under its floor.
-void ExpectExecutionValid(const Simulation& sim) {
-  for (int r = 0; r < sim.num_agents(); ++r) {
-    const agents::RoverAgent& agent = sim.agent(r);
+const agents::RoverAgent& AgentOf(const RecordedRun& run, int rover) {
+  const agents::AgentSession* session = run.agents->session(rover);
+  ROVERLOOP_CHECK(session != nullptr && session->agent() != nullptr);
+  return *session->agent();
+}
+
+void ExpectExecutionValid(const RecordedRun& run) {
+  for (int r = 0; r < static_cast<int>(run.sim->problem().rovers.size()); ++r) {
+    const agents::RoverAgent& agent = AgentOf(run, r);
     const core::ValidationReport report =
         core::ValidateSchedule(agent.MakeExecutedModel(), agent.MakeExecutedSchedule());
     std::string violations;
@@ -118,11 +134,11 @@ void ExpectExecutionValid(const Simulation& sim) {
 }
 
 TEST(SimulationTest, LabSingleWithoutEventsExecutesThePlan) {
-  const RecordedRun run = RunScenario(Load("lab-single"), Options(RepairStrategy::kLocal));
+  const RecordedRun run = RunScenario(Load("lab-single"), Options(kLocal));
   ASSERT_TRUE(run.result.completed) << run.result.failure;
   EXPECT_EQ(run.result.completed_jobs, 6);
   EXPECT_EQ(run.result.actual_makespan, run.result.planned_makespan);
-  const agents::RoverAgent& agent = run.sim->agent(0);
+  const agents::RoverAgent& agent = AgentOf(run, 0);
   ASSERT_FALSE(agent.report().activities.empty());
   // Every activity ran for its planned duration, in the planned order, never early.
   // (Exact start times drift by the seconds the rover turns in place before a drive,
@@ -139,7 +155,7 @@ TEST(SimulationTest, LabSingleWithoutEventsExecutesThePlan) {
   std::sort(planned.begin(), planned.end());
   std::sort(actual.begin(), actual.end());
   for (size_t i = 0; i < planned.size(); ++i) EXPECT_EQ(planned[i].second, actual[i].second) << i;
-  ExpectExecutionValid(*run.sim);
+  ExpectExecutionValid(run);
 }
 
 struct EventCase {
@@ -147,15 +163,18 @@ struct EventCase {
   std::vector<proto::Event> events;
 };
 
-class EventTest : public ::testing::TestWithParam<std::tuple<EventCase, RepairStrategy>> {};
+// ctest names show the case by name, not by its bytes.
+void PrintTo(const EventCase& c, std::ostream* out) { *out << c.name; }
+
+class EventTest : public ::testing::TestWithParam<std::tuple<EventCase, Strategy>> {};
 
 TEST_P(EventTest, CompletesWithAValidExecution) {
   const auto& [event_case, strategy] = GetParam();
   const RecordedRun run = RunScenario(Load("lab-single"), Options(strategy, event_case.events));
   ASSERT_TRUE(run.result.completed) << run.result.failure;
   EXPECT_EQ(run.result.completed_jobs, 6);
-  EXPECT_FALSE(run.sim->agent(0).report().events.empty());
-  ExpectExecutionValid(*run.sim);
+  EXPECT_FALSE(AgentOf(run, 0).report().events.empty());
+  ExpectExecutionValid(run);
 }
 
 std::vector<EventCase> EventCases() {
@@ -176,9 +195,9 @@ std::vector<EventCase> EventCases() {
 INSTANTIATE_TEST_SUITE_P(
     LabSingle, EventTest,
     ::testing::Combine(::testing::ValuesIn(EventCases()),
-                       ::testing::Values(RepairStrategy::kLocal, RepairStrategy::kGlobal)),
+                       ::testing::Values(kLocal, kGlobal)),
     [](const auto& test) {
-      return std::get<0>(test.param).name + "_" + agents::RepairStrategyName(std::get<1>(test.param));
+      return std::get<0>(test.param).name + "_" + StrategyName(std::get<1>(test.param));
     });
 
 TEST(SimulationTest, ScriptedEventFileCompletesWithBothStrategies) {
@@ -186,25 +205,25 @@ TEST(SimulationTest, ScriptedEventFileCompletesWithBothStrategies) {
       proto::LoadEventScriptFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto");
   ASSERT_TRUE(script.ok()) << script.status().message();
   const proto::Scenario scenario = Load("lab-single");
-  for (RepairStrategy strategy : {RepairStrategy::kLocal, RepairStrategy::kGlobal}) {
+  for (Strategy strategy : {kLocal, kGlobal}) {
     RunOptions options = Options(strategy);
     GatherEvents(scenario, &*script, options);
     const RecordedRun run = RunScenario(scenario, options);
-    EXPECT_TRUE(run.result.completed) << agents::RepairStrategyName(strategy) << ": " << run.result.failure;
+    EXPECT_TRUE(run.result.completed) << StrategyName(strategy) << ": " << run.result.failure;
     EXPECT_EQ(run.result.completed_jobs, 6);
-    ExpectExecutionValid(*run.sim);
+    ExpectExecutionValid(run);
   }
 }
 
 TEST(SimulationTest, LargeLateEnergyLossIsRecoveredByWaitingToRecharge) {
   // 500 units lost mid-mission take the battery far below its floor: the rover waits
   // where it stands until it has recharged, with either strategy.
-  for (RepairStrategy strategy : {RepairStrategy::kLocal, RepairStrategy::kGlobal}) {
+  for (Strategy strategy : {kLocal, kGlobal}) {
     const RecordedRun run = RunScenario(Load("lab-single"), Options(strategy, {EnergyLoss(1500, 500)}));
-    ASSERT_TRUE(run.result.completed) << agents::RepairStrategyName(strategy) << ": " << run.result.failure;
+    ASSERT_TRUE(run.result.completed) << StrategyName(strategy) << ": " << run.result.failure;
     EXPECT_EQ(run.result.completed_jobs, 6);
-    EXPECT_FALSE(run.sim->agent(0).report().events.empty());
-    ExpectExecutionValid(*run.sim);
+    EXPECT_FALSE(AgentOf(run, 0).report().events.empty());
+    ExpectExecutionValid(run);
   }
 }
 
@@ -212,19 +231,19 @@ TEST(SimulationTest, OverlappingBreakdownsOfOneFacilityAreOneOutage) {
   // A second breakdown of the spectrometer inside the first (the case a random
   // campaign drew for seed 1): the facility is down over the union, and the mission
   // waits it out with either strategy.
-  for (RepairStrategy strategy : {RepairStrategy::kLocal, RepairStrategy::kGlobal}) {
+  for (Strategy strategy : {kLocal, kGlobal}) {
     const RecordedRun run = RunScenario(
         Load("lab-single"),
         Options(strategy, {Breakdown(1418, "spectrometer", 1418, 1997), Breakdown(1468, "spectrometer", 1468, 1560)}));
-    ASSERT_TRUE(run.result.completed) << agents::RepairStrategyName(strategy) << ": " << run.result.failure;
+    ASSERT_TRUE(run.result.completed) << StrategyName(strategy) << ": " << run.result.failure;
     EXPECT_EQ(run.result.completed_jobs, 6);
-    ExpectExecutionValid(*run.sim);
+    ExpectExecutionValid(run);
   }
 }
 
 TEST(SimulationTest, EndlessBreakdownStopsWithAReason) {
   // The furnace never comes back: samples 2, 3, 4 and 6 can never be processed.
-  for (RepairStrategy strategy : {RepairStrategy::kLocal, RepairStrategy::kGlobal}) {
+  for (Strategy strategy : {kLocal, kGlobal}) {
     const RecordedRun run = RunScenario(Load("lab-single"),
                                 Options(strategy, {Breakdown(10, "furnace", 10, int64_t{1} << 40)}));
     EXPECT_FALSE(run.result.completed);
@@ -239,14 +258,14 @@ TEST(SimulationTest, EndlessBreakdownStopsWithAReason) {
 
 TEST(SimulationTest, SameSeedSameTraceHash) {
   const proto::Scenario scenario = Load("lunar-oxygen");
-  const RecordedRun first = RunScenario(scenario, Options(RepairStrategy::kLocal));
-  const RecordedRun second = RunScenario(scenario, Options(RepairStrategy::kLocal));
+  const RecordedRun first = RunScenario(scenario, Options(kLocal));
+  const RecordedRun second = RunScenario(scenario, Options(kLocal));
   ASSERT_TRUE(first.result.completed) << first.result.failure;
   EXPECT_EQ(first.result.trace_hash, second.result.trace_hash);
   EXPECT_EQ(first.result.num_records, second.result.num_records);
   EXPECT_EQ(first.result.trace_hash.size(), 16u);
   // The crater rim slips draw from the seed: another seed drives differently.
-  const RecordedRun reseeded = RunScenario(scenario, Options(RepairStrategy::kLocal, {}, 2));
+  const RecordedRun reseeded = RunScenario(scenario, Options(kLocal, {}, 2));
   EXPECT_TRUE(reseeded.result.completed) << reseeded.result.failure;
   EXPECT_NE(first.result.trace_hash, reseeded.result.trace_hash);
 }
@@ -254,8 +273,8 @@ TEST(SimulationTest, SameSeedSameTraceHash) {
 TEST(SimulationTest, StrategyIsPartOfTheTrace) {
   const proto::Scenario scenario = Load("lab-single");
   const std::vector<proto::Event> events = {EnergyLoss(600, 150)};
-  const RecordedRun local = RunScenario(scenario, Options(RepairStrategy::kLocal, events));
-  const RecordedRun global = RunScenario(scenario, Options(RepairStrategy::kGlobal, events));
+  const RecordedRun local = RunScenario(scenario, Options(kLocal, events));
+  const RecordedRun global = RunScenario(scenario, Options(kGlobal, events));
   EXPECT_NE(local.result.trace_hash, global.result.trace_hash);
 }
 
@@ -284,7 +303,7 @@ TEST(SimulationTest, ReplayReproducesATraceAndFindsATamperedOne) {
   proto::RandomCampaign campaign;
   campaign.set_duration_change_rate(0.002);
   campaign.set_max_extra(60);
-  RunOptions options = Options(RepairStrategy::kLocal, {EnergyLoss(600, 150)});
+  RunOptions options = Options(kLocal, {EnergyLoss(600, 150)});
   options.campaigns.push_back(campaign);
   RecordedRun run = RunScenario(scenario, options);
   ASSERT_TRUE(run.result.completed) << run.result.failure;

@@ -31,16 +31,16 @@ std::string HashOf(const proto::Scenario& scenario, const proto::EventScript* sc
   return result.trace_hash;
 }
 
-TEST(TraceHash, LabSingle) { EXPECT_EQ(HashOf(Load("lab-single")), "80ab4db403a8f8f1"); }
+TEST(TraceHash, LabSingle) { EXPECT_EQ(HashOf(Load("lab-single")), "ccc551b534892a34"); }
 
 TEST(TraceHash, LabSingleWithItsEventsFile) {
   core::StatusOr<proto::EventScript> script =
       proto::LoadEventScriptFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto");
   ASSERT_TRUE(script.ok()) << script.status().message();
-  EXPECT_EQ(HashOf(Load("lab-single"), &*script), "2dee594b2348a018");
+  EXPECT_EQ(HashOf(Load("lab-single"), &*script), "d2b0750bdcbc5404");
 }
 
-TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "5f638231717b3efb"); }
+TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "b82089c53455431f"); }
 
 TEST(TraceHash, ThreeRoverGenerated) {
   proto::GeneratorOptions options;
@@ -48,7 +48,7 @@ TEST(TraceHash, ThreeRoverGenerated) {
   options.jobs = 9;
   options.facilities = 4;
   options.seed = 5;
-  EXPECT_EQ(HashOf(proto::MakeGeneratedScenario(options)), "522e81327e22e0a0");
+  EXPECT_EQ(HashOf(proto::MakeGeneratedScenario(options)), "b016b870968b2798");
 }
 
 }  // namespace
