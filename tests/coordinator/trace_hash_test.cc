@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "coordinator/in_process_agents.h"
 #include "coordinator/simulation.h"
 #include "proto/scenario_generator.h"
 #include "proto/scenario_loader.h"
@@ -19,14 +20,16 @@ proto::Scenario Load(const std::string& name) {
   return scenario.ok() ? *scenario : proto::Scenario();
 }
 
-std::string HashOf(const proto::Scenario& scenario, const proto::EventScript* script = nullptr) {
+// The run's hash with its agents on `threads` threads (0: on the host's thread).
+std::string HashOf(const proto::Scenario& scenario, const proto::EventScript* script = nullptr, int threads = 0) {
   RunOptions options;
   options.seed = scenario.seed();
   GatherEvents(scenario, script, options);
   core::StatusOr<std::unique_ptr<Simulation>> sim = Simulation::Create(scenario, options);
   EXPECT_TRUE(sim.ok()) << sim.status().message();
   if (!sim.ok()) return "";
-  const RunResult result = (*sim)->Run(nullptr);
+  InProcessAgents agents(threads);
+  const RunResult result = (*sim)->Run(nullptr, agents);
   EXPECT_TRUE(result.completed) << result.failure;
   return result.trace_hash;
 }
@@ -42,13 +45,26 @@ TEST(TraceHash, LabSingleWithItsEventsFile) {
 
 TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "b82089c53455431f"); }
 
-TEST(TraceHash, ThreeRoverGenerated) {
+proto::Scenario ThreeRovers() {
   proto::GeneratorOptions options;
   options.rovers = 3;
   options.jobs = 9;
   options.facilities = 4;
   options.seed = 5;
-  EXPECT_EQ(HashOf(proto::MakeGeneratedScenario(options)), "b016b870968b2798");
+  return proto::MakeGeneratedScenario(options);
+}
+
+TEST(TraceHash, ThreeRoverGenerated) { EXPECT_EQ(HashOf(ThreeRovers()), "b016b870968b2798"); }
+
+// Lockstep: agents working in parallel change nothing, whatever the thread count.
+TEST(TraceHash, SameOnAThreadPoolOfAnySize) {
+  core::StatusOr<proto::EventScript> script =
+      proto::LoadEventScriptFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto");
+  ASSERT_TRUE(script.ok()) << script.status().message();
+  for (int threads : {1, 2, 4}) {
+    EXPECT_EQ(HashOf(Load("lab-single"), &*script, threads), "d2b0750bdcbc5404") << threads << " threads";
+    EXPECT_EQ(HashOf(ThreeRovers(), nullptr, threads), "b016b870968b2798") << threads << " threads";
+  }
 }
 
 }  // namespace
