@@ -6,19 +6,24 @@ std::optional<core::ActivityId> ActivityCatalog::Find(const proto::ActivityRef& 
   const int job = FindJob(ref.job());
   if (job < 0) return std::nullopt;
   const auto& chain = robot_->job_activities[static_cast<size_t>(job)];
-  const int n = static_cast<int>(problem_->jobs[static_cast<size_t>(job)].operations.size());
+  const core::RobotJob& info = problem_->jobs[static_cast<size_t>(job)];
+  // A job taken up part-way starts at L_first (or at U_{first+1} when its item is on
+  // board): positions count from there.
+  const int first = info.first_operation;
+  const int n = first + static_cast<int>(info.operations.size());
+  const int skipped = 3 * first + (info.on_board ? 1 : 0);
   const int i = ref.index();
   // Chain order: L0, U_1, P_1, L_1, ..., U_n, P_n, L_n, U_end.
   int position = -1;
   switch (ref.kind()) {
     case proto::ActivityRef::LOAD:
-      if (i >= 0 && i <= n) position = 3 * i;
+      if (i >= 0 && i <= n) position = 3 * i - skipped;
       break;
     case proto::ActivityRef::UNLOAD:
-      if (i >= 1 && i <= n + 1) position = 3 * i - 2;
+      if (i >= 1 && i <= n + 1) position = 3 * i - 2 - skipped;
       break;
     case proto::ActivityRef::PROCESS:
-      if (i >= 1 && i <= n) position = 3 * i - 1;
+      if (i >= 1 && i <= n) position = 3 * i - 1 - skipped;
       break;
     default:
       break;

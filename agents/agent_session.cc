@@ -1,8 +1,10 @@
 #include "agents/agent_session.h"
 
+#include <algorithm>
 #include <limits>
 #include <map>
 
+#include "agents/mission_resume.h"
 #include "proto/scenario_loader.h"
 
 namespace roverloop::agents {
@@ -75,11 +77,9 @@ proto::Envelope AgentSession::Plan(const proto::PlanRequest& request) {
     reply->set_error(why);
     return answer;
   };
-  if (agent_ != nullptr) return refuse("rover '" + rover_ + "' already has a plan: it plans once per session");
-  if (request.time() != 0 || request.history_size() > 0 || request.has_state()) {
-    return refuse("plan_request.time = " + std::to_string(request.time()) +
-                  ": this agent plans a mission from its start only (time 0, no history)");
-  }
+  if (request.time() < 0) return refuse("plan_request.time = " + std::to_string(request.time()) + ": must be >= 0");
+  if (request.time() != 0 || request.history_size() > 0 || request.has_state()) return Resume(request);
+  if (agent_ != nullptr) return refuse("rover '" + rover_ + "' already has a plan: a later plan needs a time and a state");
   std::map<std::string, int> index;
   for (size_t j = 0; j < problem_.jobs.size(); ++j) index[problem_.jobs[j].name] = static_cast<int>(j);
   std::vector<int> jobs;
@@ -97,40 +97,134 @@ proto::Envelope AgentSession::Plan(const proto::PlanRequest& request) {
     agent_.reset();
     return refuse(planned.message());
   }
+  return PlanReplyOf();
+}
+
+proto::Envelope AgentSession::PlanReplyOf() const {
+  proto::Envelope answer;
+  proto::PlanReply* reply = answer.mutable_plan_reply();
   reply->set_ok(true);
-  reply->set_makespan(agent_->planned_makespan());
+  if (agent_ == nullptr) return answer;
+  reply->set_makespan(offset_ + agent_->planned_makespan());
   for (const ActivityExecution& a : agent_->report().activities) {
     proto::PlannedActivity* planned = reply->add_activities();
     *planned->mutable_activity() = a.ref;
-    planned->set_start(a.planned_start);
-    planned->set_end(a.planned_end);
+    planned->set_start(offset_ + a.planned_start);
+    planned->set_end(offset_ + a.planned_end);
   }
   return answer;
 }
 
+namespace {
+
+core::Time Shift(core::Time t, core::Time by) { return t < 0 ? t : std::max<core::Time>(0, t + by); }
+
+void ShiftEvent(proto::Event& e, core::Time by) {
+  e.set_time(Shift(e.time(), by));
+  if (e.has_facility_breakdown()) {
+    e.mutable_facility_breakdown()->set_from(Shift(e.facility_breakdown().from(), by));
+    e.mutable_facility_breakdown()->set_to(Shift(e.facility_breakdown().to(), by));
+  }
+  if (e.has_capacity_loss()) {
+    e.mutable_capacity_loss()->set_from(Shift(e.capacity_loss().from(), by));
+    e.mutable_capacity_loss()->set_to(Shift(e.capacity_loss().to(), by));
+  }
+}
+
+}  // namespace
+
+proto::Envelope AgentSession::Resume(const proto::PlanRequest& request) {
+  proto::Envelope answer;
+  proto::PlanReply* reply = answer.mutable_plan_reply();
+  core::StatusOr<ResumedProblem> resumed = MakeResumedProblem(problem_, rover_index_, request);
+  if (!resumed.ok()) {
+    reply->set_ok(false);
+    reply->set_error(resumed.status().message());
+    return answer;
+  }
+  if (agent_ != nullptr) earlier_ = Report().report();
+  agent_.reset();
+  repairs_sent_ = 0;
+  offset_ = request.time();
+  idle_ = resumed->jobs.empty();
+  pending_events_.assign(request.events().begin(), request.events().end());
+  for (proto::Event& e : pending_events_) ShiftEvent(e, -offset_);
+  if (idle_) return PlanReplyOf();
+  agent_ = std::make_unique<RoverAgent>(resumed->problem, rover_index_, options_, resumed->jobs);
+  if (core::Status planned = agent_->Plan(); !planned.ok()) {
+    agent_.reset();
+    reply->set_ok(false);
+    reply->set_error("resuming at t=" + std::to_string(offset_) + ": " + planned.message());
+    return answer;
+  }
+  return PlanReplyOf();
+}
+
 proto::Envelope AgentSession::Cycle(const proto::Observation& observation) {
-  if (agent_ == nullptr) return Goodbye("an observation before a plan: send a PlanRequest first");
   if (observation.rover() != rover_) {
     return Goodbye("observation.rover = '" + observation.rover() + "': this agent drives rover '" + rover_ + "'");
   }
   proto::Envelope answer;
   proto::AgentReply* reply = answer.mutable_reply();
-  for (proto::Command& command : agent_->Cycle(observation)) *reply->add_commands() = std::move(command);
+  if (idle_) {
+    reply->set_done(true);
+    return answer;
+  }
+  if (agent_ == nullptr) return Goodbye("an observation before a plan: send a PlanRequest first");
+  if (observation.time() < offset_) {
+    return Goodbye("observation.time = " + std::to_string(observation.time()) + ": before the plan's time " +
+                   std::to_string(offset_));
+  }
+  // In the agent's own time (mission_resume.h).
+  proto::Observation seen = observation;
+  seen.set_time(observation.time() - offset_);
+  for (proto::ActionReport& report : *seen.mutable_reports()) report.set_time(Shift(report.time(), -offset_));
+  for (proto::Event& e : *seen.mutable_events()) ShiftEvent(e, -offset_);
+  if (!pending_events_.empty()) {
+    google::protobuf::RepeatedPtrField<proto::Event> events;
+    for (proto::Event& e : pending_events_) *events.Add() = std::move(e);
+    for (const proto::Event& e : seen.events()) *events.Add() = e;
+    *seen.mutable_events() = std::move(events);
+    pending_events_.clear();
+  }
+  for (proto::Command& command : agent_->Cycle(seen)) {
+    command.set_time(command.time() + offset_);
+    *reply->add_commands() = std::move(command);
+  }
   const auto& repairs = agent_->report().repairs;
-  for (; repairs_sent_ < repairs.size(); ++repairs_sent_) *reply->add_repairs() = repairs[repairs_sent_];
+  for (; repairs_sent_ < repairs.size(); ++repairs_sent_) {
+    proto::RepairRecord* repair = reply->add_repairs();
+    *repair = repairs[repairs_sent_];
+    repair->set_time(repair->time() + offset_);
+    repair->set_makespan_before(repair->makespan_before() + offset_);
+    repair->set_makespan_after(repair->makespan_after() + offset_);
+  }
   reply->set_done(agent_->done());
   reply->set_failed(agent_->failed());
   reply->set_failure(agent_->failure());
-  if (const core::Time wake = agent_->CalcNextWake(observation.time()); wake >= 0) reply->set_next_start(wake);
+  if (const core::Time wake = agent_->CalcNextWake(seen.time()); wake >= 0) reply->set_next_start(wake + offset_);
   return answer;
 }
 
 proto::Envelope AgentSession::Report() const {
   proto::Envelope answer;
   proto::AgentReport* report = answer.mutable_report();
+  if (earlier_) *report = *earlier_;
   report->set_rover(rover_);
+  if (idle_) report->set_done(true);
   if (agent_ == nullptr) return answer;
   const ExecutionReport& r = agent_->report();
+  // A resumed agent's activities replace those of the same name; its times are shifted.
+  report->clear_jobs();
+  if (earlier_) {
+    google::protobuf::RepeatedPtrField<proto::ActivityReport> kept;
+    for (const proto::ActivityReport& a : earlier_->activities()) {
+      bool replaced = false;
+      for (const ActivityExecution& e : r.activities) replaced = replaced || e.name == a.name();
+      if (!replaced) *kept.Add() = a;
+    }
+    *report->mutable_activities() = std::move(kept);
+  }
   for (int j : agent_->jobs()) report->add_jobs(problem_.jobs[static_cast<size_t>(j)].name);
   const core::Schedule& schedule = agent_->schedule();
   for (size_t a = 0; a < r.activities.size(); ++a) {
@@ -138,20 +232,29 @@ proto::Envelope AgentSession::Report() const {
     proto::ActivityReport* out = report->add_activities();
     *out->mutable_activity() = e.ref;
     out->set_name(e.name);
-    out->set_planned_start(e.planned_start);
-    out->set_planned_end(e.planned_end);
-    out->set_actual_start(e.actual_start);
-    out->set_actual_end(e.actual_end);
-    out->set_scheduled_start(e.actual_start >= 0 ? e.actual_start
-                             : a < schedule.start.size() ? schedule.start[a]
-                                                         : e.planned_start);
+    out->set_planned_start(offset_ + e.planned_start);
+    out->set_planned_end(offset_ + e.planned_end);
+    out->set_actual_start(Shift(e.actual_start, offset_));
+    out->set_actual_end(Shift(e.actual_end, offset_));
+    out->set_scheduled_start(offset_ + (e.actual_start >= 0 ? e.actual_start
+                                        : a < schedule.start.size() ? schedule.start[a]
+                                                                    : e.planned_start));
   }
-  for (const proto::Event& e : r.events) *report->add_events() = e;
-  for (const proto::RepairRecord& repair : r.repairs) *report->add_repairs() = repair;
+  for (proto::Event e : r.events) {
+    ShiftEvent(e, offset_);
+    *report->add_events() = std::move(e);
+  }
+  for (proto::RepairRecord repair : r.repairs) {
+    repair.set_time(repair.time() + offset_);
+    repair.set_makespan_before(repair.makespan_before() + offset_);
+    repair.set_makespan_after(repair.makespan_after() + offset_);
+    *report->add_repairs() = std::move(repair);
+  }
   for (double s : r.repair_wall_seconds) report->add_repair_wall_seconds(s);
-  report->set_propagations(r.propagations);
-  report->set_planned_makespan(r.planned_makespan);
-  report->set_actual_makespan(r.actual_makespan);
+  report->set_propagations(report->propagations() + r.propagations);
+  if (!earlier_) report->set_planned_makespan(r.planned_makespan);
+  report->set_actual_makespan(std::max<core::Time>(report->actual_makespan(),
+                                                   r.actual_makespan > 0 ? offset_ + r.actual_makespan : 0));
   report->set_done(r.done);
   report->set_failed(r.failed);
   report->set_failure(r.failure);

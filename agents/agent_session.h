@@ -3,11 +3,15 @@
 /// envelopes. Whatever carries the bytes (a function call, a thread pool, a TCP
 /// socket), the session answers each request with exactly one envelope:
 ///   PlanRequest -> PlanReply, Observation -> AgentReply, ReportRequest -> AgentReport.
+/// A PlanRequest with a time or a history resumes the mission from the state it gives
+/// (mission_resume.h), replacing any agent the session had.
 /// Anything else, or a request that does not fit (an observation for another rover,
 /// an observation before a plan, a job that does not exist), is answered with a
 /// Goodbye whose reason says what was wrong; it never crashes the agent.
 
 #include <memory>
+#include <optional>
+#include <vector>
 #include <string>
 
 #include "agents/rover_agent.h"
@@ -37,6 +41,8 @@ class AgentSession {
   proto::Envelope Plan(const proto::PlanRequest& request);
   proto::Envelope Cycle(const proto::Observation& observation);
   proto::Envelope Report() const;
+  proto::Envelope Resume(const proto::PlanRequest& request);
+  proto::Envelope PlanReplyOf() const;
 
   std::string rover_;
   int rover_index_ = -1;
@@ -44,6 +50,15 @@ class AgentSession {
   AgentOptions options_;
   std::unique_ptr<RoverAgent> agent_;
   size_t repairs_sent_ = 0;
+  // A resumed agent counts time from `offset_` (mission_resume.h): messages are
+  // shifted by it on the way in and out.
+  core::Time offset_ = 0;
+  // Events to hand the resumed agent with its first observation.
+  std::vector<proto::Event> pending_events_;
+  // No job left to do (a resume found every job delivered).
+  bool idle_ = false;
+  // What earlier agents of this session did (before a resume), for the final report.
+  std::optional<proto::AgentReport> earlier_;
 };
 
 }  // namespace roverloop::agents

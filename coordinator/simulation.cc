@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <map>
 #include <optional>
 #include <thread>
 
@@ -182,7 +183,109 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     }
     return nullptr;
   };
-  // The agent of rover r is lost: its rover stops where it is; the loss is traced.
+  // What has been done of every job, by whichever rover, from the reports.
+  std::map<std::string, std::map<std::pair<int, int>, proto::ExecutedActivity>> history;
+  auto record_history = [&](const proto::Observation& observation) {
+    for (const proto::ActionReport& report : observation.reports()) {
+      const bool start = report.kind() == proto::ActionReport::LOAD_STARTED ||
+                         report.kind() == proto::ActionReport::UNLOAD_STARTED ||
+                         report.kind() == proto::ActionReport::PROCESS_STARTED;
+      const bool end = report.kind() == proto::ActionReport::LOAD_DONE ||
+                       report.kind() == proto::ActionReport::UNLOAD_DONE ||
+                       report.kind() == proto::ActionReport::PROCESS_DONE;
+      if ((!start && !end) || report.activity().job().empty()) continue;
+      const std::pair<int, int> key{static_cast<int>(report.activity().kind()), report.activity().index()};
+      auto [it, added] = history[report.activity().job()].try_emplace(key);
+      proto::ExecutedActivity& done = it->second;
+      if (added) {
+        *done.mutable_activity() = report.activity();
+        done.set_start(report.time());
+        done.set_end(-1);
+        if (report.activity().kind() != proto::ActivityRef::PROCESS) done.set_rover(observation.rover());
+      }
+      if (end) done.set_end(report.time());
+    }
+  };
+  // The rover whose arm holds job j's item now (a load started, the next unload not);
+  // empty when none.
+  auto holder = [&](int j) -> std::string {
+    auto it = history.find(problem_.jobs[static_cast<size_t>(j)].name);
+    if (it == history.end()) return "";
+    std::string rover;
+    int latest = -1;
+    for (const auto& [key, done] : it->second) {
+      if (done.activity().kind() == proto::ActivityRef::PROCESS) continue;
+      // Chain order: LOAD i sits at 3i, UNLOAD i at 3i - 2.
+      const int position = done.activity().kind() == proto::ActivityRef::LOAD ? 3 * key.second : 3 * key.second - 2;
+      if (position > latest) {
+        latest = position;
+        rover = done.activity().kind() == proto::ActivityRef::LOAD ? done.rover() : "";
+      }
+    }
+    return rover;
+  };
+  std::vector<proto::Observation> state(rovers);
+  auto undelivered = [&](const AgentSlot& slot) {
+    const std::vector<world::ItemStatus> items = world_->items();
+    std::vector<int> left;
+    for (int j : slot.jobs) {
+      if (!items[static_cast<size_t>(j)].delivered) left.push_back(j);
+    }
+    return left;
+  };
+  // A plan from the current state (mission_resume.h) for rover r's undelivered jobs.
+  auto make_resume = [&](size_t r) {
+    proto::Envelope request;
+    proto::PlanRequest* plan = request.mutable_plan_request();
+    plan->set_time(now);
+    for (int j : undelivered(slots[r])) {
+      const std::string& name = problem_.jobs[static_cast<size_t>(j)].name;
+      plan->add_jobs(name);
+      if (auto it = history.find(name); it != history.end()) {
+        for (const auto& [key, done] : it->second) *plan->add_history() = done;
+      }
+    }
+    *plan->mutable_state() = state[r];
+    for (const proto::Event& e : result.events) {
+      if (e.time() > now) break;
+      const bool on = (e.has_facility_breakdown() && e.facility_breakdown().to() > now) ||
+                      (e.has_capacity_loss() && e.capacity_loss().rover() == names[r] && e.capacity_loss().to() > now) ||
+                      e.has_activity_delay() || e.has_duration_change();
+      if (on) *plan->add_events() = e;
+    }
+    return request;
+  };
+  // Takes rover r's answer to a plan request; false when the run must stop.
+  auto take_plan = [&](size_t r) {
+    core::StatusOr<proto::Envelope> answer = receive(r);
+    proto::TraceRecord record;
+    proto::PlanRecord* plan = record.mutable_plan();
+    plan->set_time(now);
+    plan->set_rover(names[r]);
+    for (int j : undelivered(slots[r])) plan->add_jobs(problem_.jobs[static_cast<size_t>(j)].name);
+    if (!answer.ok()) {
+      plan->set_error(answer.status().message());
+    } else {
+      plan->set_ok(answer->plan_reply().ok());
+      plan->set_error(answer->plan_reply().error());
+      plan->set_makespan(answer->plan_reply().makespan());
+    }
+    if (!emit(record)) return false;
+    if (!plan->ok()) {
+      result.failed = true;
+      result.failure = "rover " + names[r] + " has no plan at t=" + std::to_string(now) + ": " + plan->error();
+      return false;
+    }
+    slots[r].done = false;
+    slots[r].last_sent.reset();
+    slots[r].wake = now;
+    return true;
+  };
+  std::vector<size_t> replan;  // rovers given jobs this cycle
+
+  // The agent of rover r is lost: its rover stops where it is; the jobs whose items it
+  // does not hold go to the live rover with the fewest jobs left (ties: rover order);
+  // the loss is traced.
   auto lose = [&](size_t r, const std::string& reason) {
     AgentSlot& slot = slots[r];
     if (slot.awaiting) (void)slot.link->Receive();
@@ -207,7 +310,66 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     event->set_time(now);
     event->set_rover(names[r]);
     event->set_reason(reason);
+    std::vector<int> kept;
+    for (int j : undelivered(slot)) {
+      if (holder(j) == names[r]) {
+        kept.push_back(j);
+        continue;
+      }
+      size_t target = rovers;
+      size_t fewest = 0;
+      for (size_t q = 0; q < rovers; ++q) {
+        if (slots[q].lost || !slots[q].link) continue;
+        const size_t left = undelivered(slots[q]).size();
+        if (target == rovers || left < fewest) {
+          target = q;
+          fewest = left;
+        }
+      }
+      if (target == rovers) {
+        kept.push_back(j);
+        continue;
+      }
+      slots[target].jobs.push_back(j);
+      if (std::find(replan.begin(), replan.end(), target) == replan.end()) replan.push_back(target);
+      proto::JobTransfer* transfer = event->add_transfers();
+      transfer->set_job(problem_.jobs[static_cast<size_t>(j)].name);
+      transfer->set_to_rover(names[target]);
+    }
+    slot.jobs = kept;
     return emit(record);
+  };
+  // Rover r's agent joined again with `link`: it gets the current state and replans.
+  auto rejoin = [&](size_t r, std::unique_ptr<AgentLink> link) {
+    AgentSlot& slot = slots[r];
+    slot.link = std::move(link);
+    slot.lost = false;
+    ++result.agents_rejoined;
+    proto::TraceRecord record;
+    proto::LinkEvent* event = record.mutable_link();
+    event->set_kind(proto::LinkEvent::JOINED);
+    event->set_cycle(cycle);
+    event->set_time(now);
+    event->set_rover(names[r]);
+    if (!emit(record)) return false;
+    send(r, make_resume(r));
+    return take_plan(r);
+  };
+  // Lost rovers whose agents are back (recorded ones when replaying a trace).
+  auto rejoin_all = [&]() {
+    for (size_t r = 0; r < rovers; ++r) {
+      if (!slots[r].lost) continue;
+      const proto::Welcome welcome = MakeWelcome(scenario_, options_, static_cast<int>(r));
+      std::unique_ptr<AgentLink> link;
+      if (recorded(r, proto::LinkEvent::JOINED) != nullptr) {
+        core::StatusOr<std::unique_ptr<AgentLink>> made = agents.Connect(static_cast<int>(r), welcome);
+        if (made.ok()) link = std::move(made).value();
+      } else if (options_.link_events.empty()) {
+        link = agents.Rejoined(static_cast<int>(r), welcome);
+      }
+      if (link && !rejoin(r, std::move(link))) return false;
+    }
+    return true;
   };
 
   auto finish = [&]() {
@@ -340,6 +502,10 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     // Phase 1: observe every rover; send the observation to each agent with news.
     for (size_t r = 0; r < rovers; ++r) {
       proto::Observation observation = world_->Observe(static_cast<int>(r));
+      record_history(observation);
+      state[r] = observation;
+      state[r].clear_reports();
+      state[r].clear_events();
       if (observation.battery_level() < result.lowest_battery[r]) {
         result.lowest_battery[r] = observation.battery_level();
         result.lowest_battery_time[r] = now;
@@ -414,21 +580,34 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
       }
     }
     if (result.failed) break;
-    bool live_work = false;
-    bool lost_work = false;
-    for (const AgentSlot& slot : slots) {
-      live_work = live_work || (!slot.lost && !slot.done);
-      lost_work = lost_work || (slot.lost && !slot.jobs.empty());
+    // Rovers given a lost rover's jobs replan from the current state, then lost agents
+    // that came back rejoin.
+    std::sort(replan.begin(), replan.end());
+    for (size_t r : replan) send(r, make_resume(r));
+    for (size_t r : replan) {
+      if (!take_plan(r)) return finish();
     }
-    if (!live_work && !lost_work) break;
-    if (!live_work && lost_work) {
-      // Only lost rovers' jobs are left: they wait for their agents, up to a point.
-      bool rejoined = false;
+    replan.clear();
+    if (!rejoin_all()) return finish();
+    auto work_left = [&](bool lost) {
+      for (const AgentSlot& slot : slots) {
+        if (slot.lost == lost && (lost ? !undelivered(slot).empty() : !slot.done)) return true;
+      }
+      return false;
+    };
+    if (!work_left(false) && work_left(true) && options_.link_events.empty()) {
+      // Only lost rovers' jobs are left: they wait a while for their agents to return.
       const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(options_.rejoin_wait_ms);
-      (void)rejoined;
-      (void)until;
-      result.failed = true;
-      result.failure = "every remaining job waits for a lost agent";
+      while (!work_left(false) && std::chrono::steady_clock::now() < until) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        if (!rejoin_all()) return finish();
+      }
+    }
+    if (!work_left(false)) {
+      if (work_left(true)) {
+        result.failed = true;
+        result.failure = "the jobs left wait for lost agents (see the jobs)";
+      }
       break;
     }
     if (options_.progress) options_.progress({now, world_->completed_jobs(), result.total_jobs, repairs_made});

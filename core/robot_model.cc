@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 
 namespace roverloop::core {
 
@@ -30,6 +31,13 @@ StatusOr<RobotModel> CompileRobotProblem(const RobotProblem& problem,
     if (rover_of(j) < 0 || rover_of(j) >= num_rovers) {
       return Status::Error("job '" + problem.jobs[j].name + "' is assigned to rover " +
                            std::to_string(rover_of(j)) + ", which does not exist");
+    }
+  }
+
+  for (const RobotJob& job : problem.jobs) {
+    if (job.first_operation < 0 || job.release < 0) {
+      return Status::Error("job '" + job.name + "': first_operation = " + std::to_string(job.first_operation) +
+                           ", release = " + std::to_string(job.release) + ": both must be >= 0");
     }
   }
 
@@ -92,12 +100,15 @@ StatusOr<RobotModel> CompileRobotProblem(const RobotProblem& problem,
     Reservoir& battery = model.reservoirs[static_cast<size_t>(out.battery[static_cast<size_t>(r)])];
     auto& chain = out.job_activities.emplace_back();
 
+    // Operation indices count from the whole chain: a job taken up part-way starts at
+    // `first_operation` (RobotJob).
+    const int first = job.first_operation;
+    const int last = first + static_cast<int>(job.operations.size());
     auto add_arm = [&](RobotActivityKind kind, int operation, int site, int facility) {
       const bool load = kind == RobotActivityKind::kLoad;
-      const std::string name = job.name + (load ? ".L" : ".U") +
-                               (operation < 0 ? "0" : operation >= static_cast<int>(job.operations.size())
-                                                          ? "end"
-                                                          : std::to_string(operation + 1));
+      const std::string name =
+          job.name + (load ? ".L" : ".U") +
+          (operation < 0 ? "0" : operation >= last ? "end" : std::to_string(operation + 1));
       const ActivityId a = model.AddActivity(name, load ? rover.load_duration : rover.unload_duration);
       out.activities.push_back({kind, static_cast<int>(j), operation, site, facility, r});
       arm.activities.push_back(a);
@@ -110,39 +121,51 @@ StatusOr<RobotModel> CompileRobotProblem(const RobotProblem& problem,
       return a;
     };
     const auto& travel = problem.travel[static_cast<size_t>(r)];
-    ActivityId last_load = add_arm(RobotActivityKind::kLoad, -1, job.origin, -1);
+    // The leg that carries the item to each unload starts at its load (at time 0 for an
+    // item already on board).
+    std::optional<ActivityId> last_load;
+    if (!job.on_board) {
+      last_load = add_arm(RobotActivityKind::kLoad, first - 1, job.origin, -1);
+      if (job.release > 0) model.AddPrecedence(kOrigin, StartOf(*last_load), job.release);
+    }
+    auto leg_from = [&]() { return last_load ? StartOf(*last_load) : kOrigin; };
     int last_site = job.origin;
     for (size_t i = 0; i < job.operations.size(); ++i) {
       const RobotOperation& op = job.operations[i];
       const int site = problem.facilities[static_cast<size_t>(op.facility)].site;
-      const int operation = static_cast<int>(i);
+      const int operation = first + static_cast<int>(i);
       const ActivityId unload = add_arm(RobotActivityKind::kUnload, operation, site, op.facility);
-      model.AddPrecedence(EndOf(last_load), StartOf(unload),
-                          travel[static_cast<size_t>(last_site)][static_cast<size_t>(site)]);
-      capacity.uses.push_back({StartOf(last_load), EndOf(unload), 1, job.name + " leg " + std::to_string(i)});
-      const ActivityId process = model.AddActivity(job.name + ".P" + std::to_string(i + 1), op.processing);
+      if (last_load) {
+        model.AddPrecedence(EndOf(*last_load), StartOf(unload),
+                            travel[static_cast<size_t>(last_site)][static_cast<size_t>(site)]);
+      }
+      capacity.uses.push_back({leg_from(), EndOf(unload), 1, job.name + " leg " + std::to_string(operation)});
+      const ActivityId process = model.AddActivity(job.name + ".P" + std::to_string(operation + 1), op.processing);
       out.activities.push_back({RobotActivityKind::kProcess, static_cast<int>(j), operation, site, op.facility, -1});
       model.unary_resources[static_cast<size_t>(op.facility)].activities.push_back(process);
       chain.push_back(process);
       work += op.processing;
       model.AddPrecedence(EndOf(unload), StartOf(process));
       last_load = add_arm(RobotActivityKind::kLoad, operation, site, op.facility);
-      model.AddPrecedence(EndOf(process), StartOf(last_load));
+      model.AddPrecedence(EndOf(process), StartOf(*last_load));
       last_site = site;
     }
-    const int ops = static_cast<int>(job.operations.size());
-    const ActivityId drop = add_arm(RobotActivityKind::kUnload, ops, job.destination, -1);
-    model.AddPrecedence(EndOf(last_load), StartOf(drop),
-                        travel[static_cast<size_t>(last_site)][static_cast<size_t>(job.destination)]);
-    capacity.uses.push_back({StartOf(last_load), EndOf(drop), 1, job.name + " leg " + std::to_string(ops)});
+    const ActivityId drop = add_arm(RobotActivityKind::kUnload, last, job.destination, -1);
+    if (last_load) {
+      model.AddPrecedence(EndOf(*last_load), StartOf(drop),
+                          travel[static_cast<size_t>(last_site)][static_cast<size_t>(job.destination)]);
+    }
+    capacity.uses.push_back({leg_from(), EndOf(drop), 1, job.name + " leg " + std::to_string(last)});
   }
-
+  // A release only delays what follows it.
+  Time latest_release = 0;
+  for (const RobotJob& job : problem.jobs) latest_release = std::max(latest_release, job.release);
   // Enough time for any serial schedule: all work, a longest trip before every arm
   // activity, and a wait to recharge everything that is consumed from empty.
   const Time arm_activities = static_cast<Time>(out.activities.size());
   const int64_t all_energy = energy + (arm_activities + 1) * largest_trip_energy;
   const Time recharge = slowest_charge > 0 ? (all_energy + slowest_charge - 1) / slowest_charge : 0;
-  model.horizon = std::max<Time>(1, work + (arm_activities + 1) * longest_trip + recharge);
+  model.horizon = std::max<Time>(1, latest_release + work + (arm_activities + 1) * longest_trip + recharge);
   return out;
 }
 

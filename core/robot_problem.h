@@ -33,11 +33,21 @@ struct RobotOperation {
 
 /// A job: pick an item up at `origin`, have it processed by each operation in order
 /// (distinct facilities), and drop it at `destination` (site indices).
+///
+/// A job taken up part-way (an agent that resumes a mission) keeps its original names:
+/// the first `first_operation` operations of its chain are done, `operations` holds
+/// the rest, and its item lies at `origin`, or is already on board when `on_board`
+/// (then there is no first load: the first leg holds capacity from time 0). Its
+/// activities are named and referenced as in the whole chain (L_k, U_{k+1}, ...).
 struct RobotJob {
   std::string name;
   int origin = 0;
   std::vector<RobotOperation> operations;
   int destination = 0;
+  int first_operation = 0;
+  bool on_board = false;
+  /// Earliest start of the first load (the item is still in a facility), time units.
+  Time release = 0;
 };
 
 /// A rover, its arm and its battery. Energy is in integer energy units; the battery
