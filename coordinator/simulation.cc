@@ -411,8 +411,8 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
         if (std::find(slots[r].jobs.begin(), slots[r].jobs.end(), static_cast<int>(j)) != slots[r].jobs.end()) {
           outcome.rover = names[r];
           if (!outcome.delivered) {
-            outcome.why = slots[r].lost ? "its item " + items[j].where + ", and rover '" + names[r] +
-                                              "''s agent was lost at t=" + std::to_string(slots[r].lost_at) +
+            outcome.why = slots[r].lost ? "its item " + items[j].where + ", and rover " + names[r] +
+                                              "'s agent was lost at t=" + std::to_string(slots[r].lost_at) +
                                               " (" + slots[r].lost_reason + ")"
                                         : "its item " + items[j].where + " when the run ended";
           }
