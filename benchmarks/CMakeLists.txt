@@ -5,3 +5,5 @@ foreach(source ${ROVERLOOP_BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE roverloop_core roverloop_warnings benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE ROVERLOOP_BENCHMARKS_DIR="${ROVERLOOP_BENCHMARKS_DIR}")
 endforeach()
+# The link benchmark is a plain main() over the TCP link (coordinator and agents).
+target_link_libraries(link_benchmark PRIVATE roverloop_coordinator)

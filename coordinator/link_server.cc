@@ -220,6 +220,8 @@ class Connection : public std::enable_shared_from_this<Connection> {
 
   /// "rover 'name'" (only once joined).
   std::string Who() const { return "rover '" + core_->name(rover_) + "'"; }
+  /// Who() once joined, else the peer's address.
+  std::string Name() const { return rover_ >= 0 ? Who() : peer_; }
 
  private:
   enum class Phase { kHandshake, kJoined, kClosing, kClosed };
@@ -256,6 +258,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
     }
     decoder_.Append(std::string_view(read_buffer_.data(), bytes));
     proto::Envelope envelope;
+    bool completed_frame = false;
     while (phase_ == Phase::kHandshake || phase_ == Phase::kJoined) {
       const proto::FrameDecoder::Result result = decoder_.Next(&envelope);
       if (result == proto::FrameDecoder::Result::kNeedMore) break;
@@ -263,13 +266,15 @@ class Connection : public std::enable_shared_from_this<Connection> {
         Fail("bad frame: " + decoder_.error(), true);
         return;
       }
+      completed_frame = true;
       OnFrame(envelope);
     }
     if (phase_ != Phase::kHandshake && phase_ != Phase::kJoined) return;
+    // The frame deadline runs from the first byte of the frame now buffered.
     if (!decoder_.mid_frame()) {
       Disarm(frame_timer_);
       frame_started_ = false;
-    } else if (!frame_started_) {
+    } else if (!frame_started_ || completed_frame) {
       frame_started_ = true;
       Arm(frame_timer_, Clock::now() + core_->options.frame_deadline,
           &Connection::OnFrameDeadline);
@@ -700,7 +705,8 @@ void LinkServer::Shutdown(const std::string& reason) {
     // BeginClose may Forget a connection: iterate over a copy.
     const std::set<std::shared_ptr<Connection>> connections = core->connections;
     for (const std::shared_ptr<Connection>& connection : connections) {
-      connection->BeginClose(reason, "the link server was shut down ('" + reason + "')");
+      connection->BeginClose(reason, connection->Name() + ": the link server was shut down ('" +
+                                         reason + "')");
     }
     done.set_value();
   });

@@ -556,6 +556,21 @@ TEST_F(LinkServerTest, LostRoverJoinsAgain) {
   EXPECT_TRUE(server_->refusals().empty());
 }
 
+TEST_F(LinkServerTest, ShutdownSaysGoodbyeToEveryAgent) {
+  StartServer();
+  AgentThread a_agent(ClientOptions("a"), Echo);
+  std::unique_ptr<AgentLink> a = ConnectA();
+  ASSERT_NE(a, nullptr);
+  StartHealthyB();
+  server_->Shutdown("run complete");
+  EXPECT_EQ(a_agent.Join().message(), "the coordinator said goodbye: run complete");
+  a->Send(MakeObservation("a", 1));
+  const core::StatusOr<proto::Envelope> answer = a->Receive();
+  ASSERT_FALSE(answer.ok());
+  EXPECT_EQ(answer.status().message(), "rover 'a': the link server was shut down ('run complete')");
+  EXPECT_FALSE(server_->Connect(0, MakeWelcome(0)).ok());
+}
+
 TEST_F(LinkServerTest, ConnectFailsWhenTheAgentNeverJoins) {
   LinkServerOptions options = FastOptions();
   options.join_deadline = milliseconds(100);
