@@ -206,6 +206,8 @@ std::string Header(uint32_t length) {
 }
 
 // Two rovers, "a" and "b": "b" is a well-behaved agent, "a" is whatever a test makes it.
+// A deadline under test applies to b too, so none is shorter than b needs on a loaded
+// machine under sanitizers (b heartbeats every 20 ms and answers at once).
 class LinkServerTest : public ::testing::Test {
  protected:
   static LinkServerOptions FastOptions() {
@@ -423,11 +425,11 @@ TEST_F(LinkServerTest, RoverAlreadyConnected) {
 
 TEST_F(LinkServerTest, ConnectionThatNeverSpeaks) {
   LinkServerOptions options = FastOptions();
-  options.handshake_deadline = milliseconds(200);
+  options.handshake_deadline = milliseconds(500);
   StartServer(options);
   StartHealthyB();
   RawPeer mute(server_->port());
-  const std::string reason = "no valid Hello within 200 ms (handshake_deadline)";
+  const std::string reason = "no valid Hello within 500 ms (handshake_deadline)";
   EXPECT_EQ(mute.ReadGoodbye(), reason);
   EXPECT_EQ(FirstRefusal(), mute.name() + ": " + reason);
   ExpectServes(*b_, "b");
@@ -475,7 +477,7 @@ TEST_F(LinkServerTest, AgentDisconnectsMidRequest) {
 
 TEST_F(LinkServerTest, AgentThatStopsAnsweringMissesItsReplyDeadline) {
   LinkServerOptions options = FastOptions();
-  options.reply_deadline = milliseconds(300);
+  options.reply_deadline = milliseconds(1000);
   StartServer(options);
   StartHealthyB();
   // The handler blocks until released; the client's io thread keeps sending heartbeats,
@@ -498,7 +500,7 @@ TEST_F(LinkServerTest, AgentThatStopsAnsweringMissesItsReplyDeadline) {
   }
   released_cv.notify_all();
   ASSERT_FALSE(answer.ok());
-  const std::string reason = "no answer to observation within 300 ms (reply_deadline)";
+  const std::string reason = "no answer to observation within 1000 ms (reply_deadline)";
   EXPECT_EQ(answer.status().message(), "rover 'a' lost: " + reason);
   const core::Status status = stuck.Join();
   EXPECT_EQ(status.message(), "the coordinator said goodbye: " + reason);
@@ -507,7 +509,7 @@ TEST_F(LinkServerTest, AgentThatStopsAnsweringMissesItsReplyDeadline) {
 
 TEST_F(LinkServerTest, SilentAgentIsLostForIdleTimeout) {
   LinkServerOptions options = FastOptions();
-  options.idle_timeout = milliseconds(500);
+  options.idle_timeout = milliseconds(1000);
   StartServer(options);
   StartHealthyB();
   RawPeer peer(server_->port());
@@ -518,7 +520,7 @@ TEST_F(LinkServerTest, SilentAgentIsLostForIdleTimeout) {
   const core::StatusOr<proto::Envelope> answer = a->Receive();
   ASSERT_FALSE(answer.ok());
   EXPECT_EQ(answer.status().message(),
-            "rover 'a' lost: nothing received for 500 ms (idle_timeout)");
+            "rover 'a' lost: nothing received for 1000 ms (idle_timeout)");
   EXPECT_EQ(server_->losses().front(), answer.status().message());
   ExpectServes(*b_, "b");
 }
