@@ -197,6 +197,13 @@ class AgentClient {
            ": must be " + std::to_string(proto::kLinkProtocolVersion));
       return;
     }
+    // The session is built on the worker too: heartbeats go on while it is made.
+    phase_ = Phase::kServing;
+    worker_ = std::thread([this, welcome] { Work(welcome); });
+  }
+
+  /// The worker: answers requests in order and hands each answer to the io thread.
+  void Work(const proto::Welcome& welcome) {
     core::StatusOr<EnvelopeHandler> handler = core::Status::Error("no handler");
     try {
       handler = make_session_(welcome);
@@ -204,16 +211,12 @@ class AgentClient {
       handler = core::Status::Error(std::string("the session factory threw: ") + e.what());
     }
     if (!handler.ok()) {
-      Fail("cannot serve rover '" + welcome.rover() + "': " + handler.status().message());
+      const std::string reason =
+          "cannot serve rover '" + welcome.rover() + "': " + handler.status().message();
+      asio::post(io_, [this, reason] { Fail(reason); });
       return;
     }
     handler_ = std::move(*handler);
-    phase_ = Phase::kServing;
-    worker_ = std::thread([this] { Work(); });
-  }
-
-  /// The worker: answers requests in order and hands each answer to the io thread.
-  void Work() {
     for (;;) {
       proto::Envelope request;
       {
@@ -345,7 +348,7 @@ class AgentClient {
   Clock::time_point connect_deadline_;
   Clock::time_point last_write_ = Clock::now();
   std::optional<core::Status> result_;
-  EnvelopeHandler handler_;
+  EnvelopeHandler handler_;  // the worker's
 
   // Shared with the worker.
   std::mutex mutex_;

@@ -36,8 +36,9 @@ struct AgentClientOptions {
 /// Answers one request of the coordinator with one envelope (see proto/link.proto).
 using EnvelopeHandler = std::function<proto::Envelope(const proto::Envelope& request)>;
 
-/// Builds the handler from the Welcome. Error: the agent cannot serve it (the client
-/// says Goodbye with the error's message).
+/// Builds the handler from the Welcome, on the client's worker thread (the handler
+/// runs there too). Error: the agent cannot serve it (the client says Goodbye with the
+/// error's message).
 using SessionFactory = std::function<core::StatusOr<EnvelopeHandler>(const proto::Welcome&)>;
 
 /// Connects, says Hello, receives the Welcome, builds the handler with `make_session`,
