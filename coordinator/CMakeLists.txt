@@ -1,8 +1,10 @@
 # roverloop_coordinator: the simulation host (world, clock, agents over links, trace).
+# The thread pool (in_process_agents.cc) and the TCP link (link_server.cc) are built on
+# Boost.Asio, header-only and private to this library.
 find_package(Boost 1.74 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 file(GLOB ROVERLOOP_COORDINATOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(roverloop_coordinator ${ROVERLOOP_COORDINATOR_SOURCES})
 target_include_directories(roverloop_coordinator PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(roverloop_coordinator PUBLIC roverloop_world roverloop_agents roverloop_proto
-  Boost::headers Threads::Threads PRIVATE roverloop_warnings)
+  Threads::Threads PRIVATE Boost::headers roverloop_warnings)
