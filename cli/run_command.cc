@@ -9,12 +9,18 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include <google/protobuf/util/json_util.h>
 
 #include "cli/gantt_svg.h"
 #include "cli/path_svg.h"
 #include "cli/robot_report.h"
+#include "agents/agent_client.h"
+#include "agents/agent_session.h"
+#include "coordinator/agent_processes.h"
+#include "coordinator/in_process_agents.h"
+#include "coordinator/link_server.h"
 #include "coordinator/simulation.h"
 #include "coordinator/trace.h"
 #include "proto/scenario_loader.h"
@@ -25,6 +31,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RunFlags {
+  // `run` or `coordinator`, for messages.
+  std::string command = "run";
   std::string path;
   std::optional<uint64_t> seed;
   std::string strategy = "local";
@@ -32,7 +40,88 @@ struct RunFlags {
   std::string events;
   std::string out;
   int64_t step = 1;
+  // Where the agents run: inproc, threads or processes (run); with `listen` set
+  // (coordinator), wherever they connect from.
+  std::string agents = "inproc";
+  int threads = 0;
+  std::string listen;
+  std::string token;
+  double join_timeout_s = 30;
+  double reply_timeout_s = 60;
+  double rejoin_wait_s = 0;
 };
+
+// "HOST:PORT" into its parts; the error names the flag and the value.
+core::StatusOr<std::pair<std::string, uint16_t>> ParseHostPort(const std::string& flag, const std::string& text) {
+  const size_t colon = text.rfind(':');
+  const std::string usage = flag + " = '" + text + "': expected HOST:PORT with PORT in [0, 65535], e.g. 127.0.0.1:7400";
+  if (colon == std::string::npos || colon == 0) return core::Status::Error(usage);
+  const std::string port = text.substr(colon + 1);
+  if (port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos) {
+    return core::Status::Error(usage);
+  }
+  const int value = std::stoi(port);
+  if (value > 65535) return core::Status::Error(usage);
+  return std::make_pair(text.substr(0, colon), static_cast<uint16_t>(value));
+}
+
+// The agents of a run, wherever they are, and what keeps them alive.
+struct Fleet {
+  std::unique_ptr<coordinator::AgentConnector> agents;
+  coordinator::LinkServer* server = nullptr;
+  std::unique_ptr<coordinator::AgentProcesses> processes;
+};
+
+core::StatusOr<Fleet> MakeFleet(const RunFlags& flags, const proto::Scenario& scenario,
+                                const coordinator::RunOptions& options) {
+  Fleet fleet;
+  if (flags.listen.empty() && flags.agents != "processes") {
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads = flags.agents == "threads" ? (flags.threads > 0 ? flags.threads : cores) : 0;
+    fleet.agents = std::make_unique<coordinator::InProcessAgents>(threads);
+    return fleet;
+  }
+  coordinator::LinkServerOptions server_options;
+  if (!flags.listen.empty()) {
+    core::StatusOr<std::pair<std::string, uint16_t>> where = ParseHostPort("--listen", flags.listen);
+    if (!where.ok()) return where.status();
+    server_options.host = where->first;
+    server_options.port = where->second;
+  }
+  server_options.token = flags.token;
+  auto millis = [](double s) { return std::chrono::milliseconds(static_cast<int64_t>(s * 1000)); };
+  server_options.join_deadline = millis(flags.join_timeout_s);
+  server_options.reply_deadline = millis(flags.reply_timeout_s);
+  std::vector<std::string> names;
+  for (const proto::Rover& rover : scenario.rovers()) names.push_back(rover.name());
+  core::StatusOr<std::unique_ptr<coordinator::LinkServer>> server = coordinator::LinkServer::Create(
+      names, [scenario, options](int rover) { return coordinator::MakeWelcome(scenario, options, rover); },
+      server_options);
+  if (!server.ok()) return server.status();
+  fleet.server = server->get();
+  fleet.agents = std::move(server).value();
+  if (flags.listen.empty()) {
+    // One `roverloop agent` process per rover, on loopback.
+    std::error_code error;
+    const fs::path self = fs::read_symlink("/proc/self/exe", error);
+    if (error) return core::Status::Error("cannot find this program to start its agents: " + error.message());
+    coordinator::AgentProcessOptions process_options;
+    process_options.exe = self.string();
+    process_options.host = server_options.host;
+    process_options.port = fleet.server->port();
+    process_options.token = flags.token;
+    core::StatusOr<std::unique_ptr<coordinator::AgentProcesses>> started =
+        coordinator::AgentProcesses::Start(process_options, names);
+    if (!started.ok()) return started.status();
+    fleet.processes = std::move(started).value();
+  } else {
+    std::cerr << "roverloop coordinator: listening on " << server_options.host << ":" << fleet.server->port()
+              << ", waiting for " << names.size() << " rover(s):";
+    for (const std::string& n : names) std::cerr << " " << n;
+    std::cerr << std::endl;
+  }
+  return fleet;
+}
 
 std::string StrategyText(const coordinator::RunOptions& options) {
   return std::string(options.strategy == proto::RepairRecord::GLOBAL ? "global" : "local") +
@@ -161,9 +250,10 @@ nlohmann::ordered_json MakeReport(const coordinator::Simulation& sim, const coor
 }
 
 int RunMission(const RunFlags& flags) {
+  const std::string prefix = "roverloop " + flags.command + ": ";
   core::StatusOr<proto::Scenario> scenario = proto::LoadScenarioFile(flags.path);
   if (!scenario.ok()) {
-    std::cerr << "roverloop run: " << scenario.status().message() << "\n";
+    std::cerr << prefix << scenario.status().message() << "\n";
     return 1;
   }
   coordinator::RunOptions options;
@@ -171,15 +261,16 @@ int RunMission(const RunFlags& flags) {
   options.strategy = flags.strategy == "global" ? proto::RepairRecord::GLOBAL : proto::RepairRecord::LOCAL;
   options.iflat_after_repair = flags.iflat;
   options.step = flags.step;
+  options.rejoin_wait_ms = static_cast<int64_t>(flags.rejoin_wait_s * 1000);
   std::optional<proto::EventScript> script;
   if (!flags.events.empty()) {
     core::StatusOr<proto::EventScript> loaded = proto::LoadEventScriptFile(flags.events);
     if (!loaded.ok()) {
-      std::cerr << "roverloop run: " << loaded.status().message() << "\n";
+      std::cerr << prefix << loaded.status().message() << "\n";
       return 1;
     }
     if (core::Status status = proto::ValidateEventScript(*scenario, *loaded); !status.ok()) {
-      std::cerr << "roverloop run: " << flags.events << ": " << status.message() << "\n";
+      std::cerr << prefix << flags.events << ": " << status.message() << "\n";
       return 1;
     }
     script = std::move(loaded).value();
@@ -194,7 +285,12 @@ int RunMission(const RunFlags& flags) {
   core::StatusOr<std::unique_ptr<coordinator::Simulation>> sim =
       coordinator::Simulation::Create(*scenario, options);
   if (!sim.ok()) {
-    std::cerr << "roverloop run: " << flags.path << ": " << sim.status().message() << "\n";
+    std::cerr << prefix << flags.path << ": " << sim.status().message() << "\n";
+    return 1;
+  }
+  core::StatusOr<Fleet> fleet = MakeFleet(flags, *scenario, options);
+  if (!fleet.ok()) {
+    std::cerr << prefix << fleet.status().message() << "\n";
     return 1;
   }
   const fs::path out = flags.out.empty() ? fs::path("out") / scenario->name() : fs::path(flags.out);
@@ -202,14 +298,19 @@ int RunMission(const RunFlags& flags) {
   fs::create_directories(out, error);
   std::ofstream trace_file(out / "trace.pb", std::ios::binary);
   if (!trace_file) {
-    std::cerr << "roverloop run: cannot write '" << (out / "trace.pb").string() << "'\n";
+    std::cerr << prefix << "cannot write '" << (out / "trace.pb").string() << "'\n";
     return 1;
   }
   coordinator::TraceWriter writer(&trace_file);
   const auto start = std::chrono::steady_clock::now();
   const coordinator::RunResult result =
-      (*sim)->Run([&writer](const proto::TraceRecord& record) { return writer.Write(record); });
+      (*sim)->Run([&writer](const proto::TraceRecord& record) { return writer.Write(record); }, *fleet->agents);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (fleet->processes) {
+    for (const coordinator::AgentExit& exit : fleet->processes->WaitAll(std::chrono::seconds(10))) {
+      if (!exit.exited || exit.exit_code != 0) std::cerr << prefix << exit.Describe() << "\n";
+    }
+  }
   trace_file.close();
   if (tty) std::fprintf(stderr, "\r\033[K");
 
@@ -232,6 +333,12 @@ int RunMission(const RunFlags& flags) {
             << result.completed_jobs << "/" << result.total_jobs << " jobs (" << StrategyText(options)
             << " repair, seed " << options.seed << ")\n";
   if (result.failed) std::cout << "failure: " << result.failure << "\n";
+  for (const coordinator::JobOutcome& job : result.jobs) {
+    if (!job.delivered) std::cout << "job " << job.job << " (rover " << job.rover << "): " << job.why << "\n";
+  }
+  if (result.agents_lost > 0) {
+    std::cout << "agents lost " << result.agents_lost << ", rejoined " << result.agents_rejoined << "\n";
+  }
   std::cout << "makespan planned " << result.planned_makespan << ", actual " << result.actual_makespan << "\n";
   char line[200];
   std::snprintf(line, sizeof line, "repairs %zu (latency mean %.2f ms, worst %.2f ms)\n",
@@ -301,20 +408,79 @@ int RunReplay(const std::string& path) {
   return 0;
 }
 
+// The options `run` and `coordinator` share.
+void AddMissionOptions(CLI::App* command, RunFlags& flags) {
+  command->add_option("SCENARIO", flags.path, "Scenario file (protobuf text format)")->required();
+  command->add_option("--seed", flags.seed, "Seed of the world and the agents (default: the scenario's)");
+  command->add_option("--strategy", flags.strategy, "Repair strategy: local or global")
+      ->check(CLI::IsMember({"local", "global"}));
+  command->add_flag("--iflat", flags.iflat, "Run IFLAT within a work budget after each repair");
+  command->add_option("--events", flags.events, "An EventScript file of events to inject");
+  command->add_option("--out", flags.out, "Folder for trace.pb, report.json and the SVGs (default out/<scenario>)");
+  command->add_option("--step", flags.step, "Clock step, time units")->check(CLI::PositiveNumber);
+  command->add_option("--token", flags.token, "A shared token the agents must present (TCP layouts)");
+  command->add_option("--join-timeout", flags.join_timeout_s, "Seconds to wait for each rover's agent to join (TCP)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--reply-timeout", flags.reply_timeout_s, "Seconds an agent may take to answer (TCP)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--rejoin-wait", flags.rejoin_wait_s,
+                      "Seconds to wait for a lost agent to rejoin when only its jobs are left (TCP)")
+      ->check(CLI::NonNegativeNumber);
+}
+
+int RunAgent(const std::string& connect, const std::string& rover, const std::string& token) {
+  core::StatusOr<std::pair<std::string, uint16_t>> where = ParseHostPort("--connect", connect);
+  if (!where.ok()) {
+    std::cerr << "roverloop agent: " << where.status().message() << "\n";
+    return 1;
+  }
+  agents::AgentClientOptions options;
+  options.host = where->first;
+  options.port = where->second;
+  options.rover = rover;
+  options.token = token;
+  auto make_session = [](const proto::Welcome& welcome) -> core::StatusOr<agents::EnvelopeHandler> {
+    core::StatusOr<std::unique_ptr<agents::AgentSession>> session = agents::AgentSession::Create(welcome);
+    if (!session.ok()) return session.status();
+    std::shared_ptr<agents::AgentSession> shared = std::move(session).value();
+    return agents::EnvelopeHandler([shared](const proto::Envelope& request) { return shared->Handle(request); });
+  };
+  if (const core::Status status = agents::RunAgentClient(options, make_session); !status.ok()) {
+    std::cerr << "roverloop agent" << (rover.empty() ? "" : " " + rover) << ": " << status.message() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 void AddRunCommands(CLI::App& app) {
   auto flags = std::make_shared<RunFlags>();
   CLI::App* run = app.add_subcommand("run", "Run a scenario's mission: plan, act, sense, repair");
-  run->add_option("SCENARIO", flags->path, "Scenario file (protobuf text format)")->required();
-  run->add_option("--seed", flags->seed, "Seed of the world and the agents (default: the scenario's)");
-  run->add_option("--strategy", flags->strategy, "Repair strategy: local or global")
-      ->check(CLI::IsMember({"local", "global"}));
-  run->add_flag("--iflat", flags->iflat, "Run IFLAT within a work budget after each repair");
-  run->add_option("--events", flags->events, "An EventScript file of events to inject");
-  run->add_option("--out", flags->out, "Folder for trace.pb, report.json and the SVGs (default out/<scenario>)");
-  run->add_option("--step", flags->step, "Clock step, time units")->check(CLI::PositiveNumber);
+  AddMissionOptions(run, *flags);
+  run->add_option("--agents", flags->agents,
+                  "Where the agents run: inproc (this thread), threads (a pool), processes (one per rover, over TCP)")
+      ->check(CLI::IsMember({"inproc", "threads", "processes"}));
+  run->add_option("--threads", flags->threads, "Threads of the pool with --agents threads (default: one per core)")
+      ->check(CLI::PositiveNumber);
   run->callback([flags] { throw CLI::RuntimeError(RunMission(*flags)); });
+
+  auto coordinator_flags = std::make_shared<RunFlags>();
+  coordinator_flags->command = "coordinator";
+  CLI::App* serve = app.add_subcommand("coordinator", "Host a mission for agents that join over TCP, then run it");
+  AddMissionOptions(serve, *coordinator_flags);
+  serve->add_option("--listen", coordinator_flags->listen, "HOST:PORT to listen on (port 0: any free port)")
+      ->required();
+  serve->callback([coordinator_flags] { throw CLI::RuntimeError(RunMission(*coordinator_flags)); });
+
+  auto connect = std::make_shared<std::string>();
+  auto rover = std::make_shared<std::string>();
+  auto token = std::make_shared<std::string>();
+  CLI::App* agent = app.add_subcommand("agent", "Join a coordinator over TCP as one rover's agent");
+  agent->add_option("--connect", *connect, "The coordinator's HOST:PORT")->required();
+  agent->add_option("--rover", *rover, "The rover to drive (default: the first not yet joined)");
+  agent->add_option("--token", *token, "The coordinator's shared token");
+  agent->callback([connect, rover, token] { throw CLI::RuntimeError(RunAgent(*connect, *rover, *token)); });
 
   auto trace = std::make_shared<std::string>();
   CLI::App* replay = app.add_subcommand("replay", "Run a recorded trace again and check every record");
