@@ -4,3 +4,6 @@ add_executable(roverloop_coordinator_test ${ROVERLOOP_COORDINATOR_TESTS})
 target_link_libraries(roverloop_coordinator_test PRIVATE roverloop_coordinator Boost::headers roverloop_warnings GTest::gtest_main)
 target_compile_definitions(roverloop_coordinator_test PRIVATE ROVERLOOP_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(roverloop_coordinator_test DISCOVERY_TIMEOUT 30)
+# The distributed tests start real `roverloop agent` processes.
+add_dependencies(roverloop_coordinator_test roverloop)
+target_compile_definitions(roverloop_coordinator_test PRIVATE ROVERLOOP_EXE="$<TARGET_FILE:roverloop>")

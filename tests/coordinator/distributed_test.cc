@@ -1,0 +1,129 @@
+// The distributed case end to end: the scenario's rovers as `roverloop agent`
+// processes joined over loopback TCP, the same trace as in one process, and agent
+// processes killed for real (SIGKILL) mid-run, restarted or not.
+
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "coordinator/agent_processes.h"
+#include "coordinator/link_server.h"
+#include "coordinator/simulation.h"
+#include "proto/scenario_generator.h"
+
+namespace roverloop::coordinator {
+namespace {
+
+proto::Scenario ThreeRovers() {
+  proto::GeneratorOptions options;
+  options.rovers = 3;
+  options.jobs = 9;
+  options.facilities = 4;
+  options.seed = 5;
+  return proto::MakeGeneratedScenario(options);
+}
+
+// A coordinator and one agent process per rover of `scenario`.
+struct Distributed {
+  std::unique_ptr<Simulation> sim;
+  std::unique_ptr<LinkServer> server;
+  std::unique_ptr<AgentProcesses> processes;
+};
+
+Distributed Start(const proto::Scenario& scenario, const RunOptions& options) {
+  Distributed d;
+  core::StatusOr<std::unique_ptr<Simulation>> sim = Simulation::Create(scenario, options);
+  EXPECT_TRUE(sim.ok()) << sim.status().message();
+  if (!sim.ok()) return d;
+  d.sim = std::move(sim).value();
+  std::vector<std::string> names;
+  for (const proto::Rover& rover : scenario.rovers()) names.push_back(rover.name());
+  LinkServerOptions server_options;  // loopback, any free port, default deadlines
+  core::StatusOr<std::unique_ptr<LinkServer>> server = LinkServer::Create(
+      names, [scenario, options](int rover) { return MakeWelcome(scenario, options, rover); }, server_options);
+  EXPECT_TRUE(server.ok()) << server.status().message();
+  if (!server.ok()) return d;
+  d.server = std::move(server).value();
+  AgentProcessOptions process_options;
+  process_options.exe = ROVERLOOP_EXE;
+  process_options.port = d.server->port();
+  core::StatusOr<std::unique_ptr<AgentProcesses>> processes = AgentProcesses::Start(process_options, names);
+  EXPECT_TRUE(processes.ok()) << processes.status().message();
+  if (processes.ok()) d.processes = std::move(processes).value();
+  return d;
+}
+
+TEST(Distributed, AgentProcessesGiveTheInProcessTraceHash) {
+  const proto::Scenario scenario = ThreeRovers();
+  RunOptions options;
+  options.seed = scenario.seed();
+  Distributed d = Start(scenario, options);
+  ASSERT_TRUE(d.processes);
+  const RunResult result = d.sim->Run(nullptr, *d.server);
+  EXPECT_TRUE(result.completed) << result.failure;
+  EXPECT_EQ(result.trace_hash, "b016b870968b2798");  // tests/coordinator/trace_hash_test.cc
+  for (const AgentExit& exit : d.processes->WaitAll(std::chrono::seconds(20))) {
+    EXPECT_TRUE(exit.exited && exit.exit_code == 0) << exit.Describe();
+  }
+}
+
+// Kills rover r2's agent process once its rover has been observed past t = 600; the
+// kill is seen at the next answer it owes.
+RecordSink KillAt(AgentProcesses& processes, bool restart, bool& killed, bool& restarted) {
+  return [&processes, restart, &killed, &restarted](const proto::TraceRecord& record) {
+    if (!killed && record.has_observation() && record.observation().rover() == "r2" &&
+        record.observation().time() > 600) {
+      EXPECT_TRUE(processes.Kill(1, SIGKILL).ok());
+      killed = true;
+    }
+    if (restart && killed && !restarted && record.has_link() && record.link().kind() == proto::LinkEvent::LOST) {
+      EXPECT_TRUE(processes.Restart(1).ok());
+      restarted = true;
+    }
+    return true;
+  };
+}
+
+TEST(Distributed, AKilledAgentProcessRestartedRejoinsAndTheMissionCompletes) {
+  const proto::Scenario scenario = ThreeRovers();
+  RunOptions options;
+  options.seed = scenario.seed();
+  options.rejoin_wait_ms = 30000;  // if the others finish first, wait for it
+  Distributed d = Start(scenario, options);
+  ASSERT_TRUE(d.processes);
+  bool killed = false, restarted = false;
+  const RunResult result = d.sim->Run(KillAt(*d.processes, true, killed, restarted), *d.server);
+  EXPECT_TRUE(killed);
+  EXPECT_TRUE(restarted);
+  EXPECT_EQ(result.agents_lost, 1);
+  EXPECT_EQ(result.agents_rejoined, 1);
+  EXPECT_TRUE(result.completed) << result.failure;
+  EXPECT_EQ(result.completed_jobs, 9);
+  for (const JobOutcome& job : result.jobs) EXPECT_TRUE(job.delivered) << job.job << ": " << job.why;
+}
+
+TEST(Distributed, AnAgentProcessKilledForGoodLeavesEveryJobDeliveredOrExplained) {
+  const proto::Scenario scenario = ThreeRovers();
+  RunOptions options;
+  options.seed = scenario.seed();
+  Distributed d = Start(scenario, options);
+  ASSERT_TRUE(d.processes);
+  bool killed = false, restarted = false;
+  const RunResult result = d.sim->Run(KillAt(*d.processes, false, killed, restarted), *d.server);
+  EXPECT_TRUE(killed);
+  EXPECT_EQ(result.agents_lost, 1);
+  EXPECT_EQ(result.agents_rejoined, 0);
+  ASSERT_EQ(result.jobs.size(), 9u);
+  for (const JobOutcome& job : result.jobs) {
+    if (job.delivered) continue;
+    EXPECT_EQ(job.rover, "r2") << job.job;
+    EXPECT_NE(job.why.find("on board 'r2'"), std::string::npos) << job.job << ": " << job.why;
+  }
+  EXPECT_EQ(result.completed, result.completed_jobs == 9);
+}
+
+}  // namespace
+}  // namespace roverloop::coordinator
