@@ -1,5 +1,6 @@
 #include "cli/run_command.h"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -245,6 +246,16 @@ nlohmann::ordered_json MakeReport(const coordinator::Simulation& sim, const coor
   report["agents_lost"] = result.agents_lost;
   report["agents_rejoined"] = result.agents_rejoined;
   report["real_time_factor"] = wall_s > 0 ? static_cast<double>(result.end_time) / wall_s : 0.0;
+  report["wall_s"] = wall_s;
+  // CPU seconds of this process and of the agent processes it started and reaped.
+  rusage self{}, children{};
+  getrusage(RUSAGE_SELF, &self);
+  getrusage(RUSAGE_CHILDREN, &children);
+  auto seconds = [](const rusage& u) {
+    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  };
+  report["cpu_s"] = {{"coordinator", seconds(self)}, {"agent_processes", seconds(children)}};
   report["trace_hash"] = result.trace_hash;
   return report;
 }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <limits>
 #include <map>
+#include <set>
 #include <optional>
 #include <thread>
 
@@ -17,8 +18,34 @@ namespace {
 
 constexpr const char* kTraceVersion = "roverloop-trace-2";
 
-// What an agent needs to hear about: anything it senses that is not just time, pose
-// or charge passing.
+// Keeps of `observation` what concerns the rover whose jobs are `jobs` (job names):
+// its own arm and drive, the processes of its jobs, breakdowns (facilities are
+// shared), and the events that name it or its jobs. The world tells every rover of
+// every process; an agent of a large fleet would otherwise wake for all of them.
+void KeepWhatConcerns(proto::Observation& observation, const std::set<std::string>& jobs) {
+  auto mine = [&](const std::string& job) { return job.empty() || jobs.contains(job); };
+  google::protobuf::RepeatedPtrField<proto::ActionReport> reports;
+  for (proto::ActionReport& report : *observation.mutable_reports()) {
+    const bool process = report.kind() == proto::ActionReport::PROCESS_STARTED ||
+                         report.kind() == proto::ActionReport::PROCESS_DONE;
+    if (!process || mine(report.job())) *reports.Add() = std::move(report);
+  }
+  *observation.mutable_reports() = std::move(reports);
+  google::protobuf::RepeatedPtrField<proto::Event> events;
+  for (proto::Event& e : *observation.mutable_events()) {
+    bool keep = true;
+    if (e.has_capacity_loss()) keep = e.capacity_loss().rover() == observation.rover();
+    if (e.has_energy_loss()) keep = e.energy_loss().rover() == observation.rover();
+    if (e.has_activity_delay()) keep = jobs.contains(e.activity_delay().activity().job());
+    if (e.has_duration_change()) keep = jobs.contains(e.duration_change().activity().job());
+    if (keep) *events.Add() = std::move(e);
+  }
+  *observation.mutable_events() = std::move(events);
+}
+
+// What an agent needs to hear about (once KeepWhatConcerns has filtered it): anything
+// it senses that is not just time, pose or charge passing, or another rover's item
+// moving through a facility.
 bool HasNews(const proto::Observation& now, const proto::Observation* last) {
   if (last == nullptr || now.reports_size() > 0 || now.events_size() > 0) return true;
   if (now.carried() != last->carried() || now.capacity_now() != last->capacity_now() ||
@@ -26,12 +53,7 @@ bool HasNews(const proto::Observation& now, const proto::Observation* last) {
     return true;
   }
   for (int f = 0; f < now.facilities_size(); ++f) {
-    const proto::FacilityState& a = now.facilities(f);
-    const proto::FacilityState& b = last->facilities(f);
-    if (a.available() != b.available() || a.processing_job() != b.processing_job() ||
-        a.facility() != b.facility()) {
-      return true;
-    }
+    if (now.facilities(f).available() != last->facilities(f).available()) return true;
   }
   return false;
 }
@@ -512,6 +534,9 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
       }
       AgentSlot& slot = slots[r];
       if (slot.lost || slot.done) continue;
+      std::set<std::string> jobs;
+      for (int j : slot.jobs) jobs.insert(problem_.jobs[static_cast<size_t>(j)].name);
+      KeepWhatConcerns(observation, jobs);
       const bool due = slot.wake <= now;
       if (!due && !HasNews(observation, slot.last_sent ? &*slot.last_sent : nullptr)) continue;
       proto::TraceRecord seen;

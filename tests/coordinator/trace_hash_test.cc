@@ -54,7 +54,7 @@ proto::Scenario ThreeRovers() {
   return proto::MakeGeneratedScenario(options);
 }
 
-TEST(TraceHash, ThreeRoverGenerated) { EXPECT_EQ(HashOf(ThreeRovers()), "b016b870968b2798"); }
+TEST(TraceHash, ThreeRoverGenerated) { EXPECT_EQ(HashOf(ThreeRovers()), "268a11146d1e60cd"); }
 
 // Lockstep: agents working in parallel change nothing, whatever the thread count.
 TEST(TraceHash, SameOnAThreadPoolOfAnySize) {
@@ -63,7 +63,7 @@ TEST(TraceHash, SameOnAThreadPoolOfAnySize) {
   ASSERT_TRUE(script.ok()) << script.status().message();
   for (int threads : {1, 2, 4}) {
     EXPECT_EQ(HashOf(Load("lab-single"), &*script, threads), "d2b0750bdcbc5404") << threads << " threads";
-    EXPECT_EQ(HashOf(ThreeRovers(), nullptr, threads), "b016b870968b2798") << threads << " threads";
+    EXPECT_EQ(HashOf(ThreeRovers(), nullptr, threads), "268a11146d1e60cd") << threads << " threads";
   }
 }
 
