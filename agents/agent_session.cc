@@ -171,10 +171,13 @@ proto::Envelope AgentSession::Cycle(const proto::Observation& observation) {
     return answer;
   }
   if (agent_ == nullptr) return Goodbye("an observation before a plan: send a PlanRequest first");
-  if (observation.time() < offset_) {
-    return Goodbye("observation.time = " + std::to_string(observation.time()) + ": before the plan's time " +
-                   std::to_string(offset_));
+  if (observation.time() < std::max(offset_, last_time_)) {
+    return Goodbye("observation.time = " + std::to_string(observation.time()) + ": before " +
+                   (observation.time() < offset_ ? "the plan's time " + std::to_string(offset_)
+                                                 : "the previous observation's time " + std::to_string(last_time_)) +
+                   ": observations come in time order");
   }
+  last_time_ = observation.time();
   // In the agent's own time (mission_resume.h).
   proto::Observation seen = observation;
   seen.set_time(observation.time() - offset_);

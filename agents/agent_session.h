@@ -53,6 +53,8 @@ class AgentSession {
   // A resumed agent counts time from `offset_` (mission_resume.h): messages are
   // shifted by it on the way in and out.
   core::Time offset_ = 0;
+  // The time of the last observation answered.
+  core::Time last_time_ = 0;
   // Events to hand the resumed agent with its first observation.
   std::vector<proto::Event> pending_events_;
   // No job left to do (a resume found every job delivered).
