@@ -13,6 +13,7 @@
 #include "coordinator/link_server.h"
 #include "coordinator/simulation.h"
 #include "proto/scenario_generator.h"
+#include "proto/scenario_loader.h"
 
 namespace roverloop::coordinator {
 namespace {
@@ -68,6 +69,21 @@ TEST(Distributed, AgentProcessesGiveTheInProcessTraceHash) {
   for (const AgentExit& exit : d.processes->WaitAll(std::chrono::seconds(20))) {
     EXPECT_TRUE(exit.exited && exit.exit_code == 0) << exit.Describe();
   }
+}
+
+// The single-rover reduction: one rover through the coordinator over TCP gives the
+// standalone run's hash.
+TEST(Distributed, OneRoverOverTcpGivesTheStandaloneHash) {
+  core::StatusOr<proto::Scenario> scenario =
+      proto::LoadScenarioFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single.textproto");
+  ASSERT_TRUE(scenario.ok()) << scenario.status().message();
+  RunOptions options;
+  options.seed = scenario->seed();
+  Distributed d = Start(*scenario, options);
+  ASSERT_TRUE(d.processes);
+  const RunResult result = d.sim->Run(nullptr, *d.server);
+  EXPECT_TRUE(result.completed) << result.failure;
+  EXPECT_EQ(result.trace_hash, "ccc551b534892a34");  // tests/coordinator/trace_hash_test.cc
 }
 
 // Kills rover r2's agent process once its rover has been observed past t = 600; the
