@@ -25,12 +25,6 @@ std::string Millis(std::chrono::milliseconds duration) {
   return std::to_string(duration.count()) + " ms";
 }
 
-std::string BodyName(proto::Envelope::BodyCase body) {
-  if (body == proto::Envelope::BODY_NOT_SET) return "an empty envelope";
-  const auto* field = proto::Envelope::descriptor()->FindFieldByNumber(static_cast<int>(body));
-  return field != nullptr ? field->name() : "field " + std::to_string(static_cast<int>(body));
-}
-
 /// One client session. Everything but the worker runs on the thread that calls Run().
 class AgentClient {
  public:
@@ -181,7 +175,7 @@ class AgentClient {
         break;
     }
     if (phase_ == Phase::kWaitingWelcome) {
-      Fail("the coordinator sent " + BodyName(envelope.body_case()) + " before its Welcome");
+      Fail("the coordinator sent " + proto::EnvelopeBodyName(envelope.body_case()) + " before its Welcome");
       return;
     }
     {
@@ -231,7 +225,7 @@ class AgentClient {
       try {
         answer = handler_(request);
       } catch (const std::exception& e) {
-        failure = std::string("the agent's handler threw on ") + BodyName(request.body_case()) +
+        failure = std::string("the agent's handler threw on ") + proto::EnvelopeBodyName(request.body_case()) +
                   ": " + e.what();
       }
       std::string frame = answer ? proto::EncodeFrame(*answer) : std::string();

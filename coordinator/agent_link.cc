@@ -1,5 +1,7 @@
 #include "coordinator/agent_link.h"
 
+#include "proto/link_frame.h"
+
 namespace roverloop::coordinator {
 
 proto::Envelope::BodyCase ExpectedAnswer(proto::Envelope::BodyCase request) {
@@ -15,24 +17,14 @@ proto::Envelope::BodyCase ExpectedAnswer(proto::Envelope::BodyCase request) {
   }
 }
 
-namespace {
-
-std::string BodyName(proto::Envelope::BodyCase body) {
-  if (body == proto::Envelope::BODY_NOT_SET) return "an empty envelope";
-  const auto* field = proto::Envelope::descriptor()->FindFieldByNumber(static_cast<int>(body));
-  return field != nullptr ? field->name() : "field " + std::to_string(static_cast<int>(body));
-}
-
-}  // namespace
-
 core::Status CheckAnswer(proto::Envelope::BodyCase request, const proto::Envelope& answer) {
   const proto::Envelope::BodyCase expected = ExpectedAnswer(request);
   if (answer.body_case() == expected) return core::Status();
-  std::string why = "answered " + BodyName(request) + " with " + BodyName(answer.body_case());
+  std::string why = "answered " + proto::EnvelopeBodyName(request) + " with " + proto::EnvelopeBodyName(answer.body_case());
   if (answer.has_goodbye() && !answer.goodbye().reason().empty()) {
     why += " ('" + answer.goodbye().reason() + "')";
   }
-  return core::Status::Error(why + ": expected " + BodyName(expected));
+  return core::Status::Error(why + ": expected " + proto::EnvelopeBodyName(expected));
 }
 
 }  // namespace roverloop::coordinator

@@ -28,12 +28,6 @@ std::string Millis(std::chrono::milliseconds duration) {
   return std::to_string(duration.count()) + " ms";
 }
 
-std::string BodyName(proto::Envelope::BodyCase body) {
-  if (body == proto::Envelope::BODY_NOT_SET) return "an empty envelope";
-  const auto* field = proto::Envelope::descriptor()->FindFieldByNumber(static_cast<int>(body));
-  return field != nullptr ? field->name() : "field " + std::to_string(static_cast<int>(body));
-}
-
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string joined;
   for (const std::string& name : names) joined += (joined.empty() ? "" : ", ") + name;
@@ -303,7 +297,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
         break;
     }
     if (outstanding_ == proto::Envelope::BODY_NOT_SET) {
-      Fail("sent " + BodyName(envelope.body_case()) + " with no request outstanding", true);
+      Fail("sent " + proto::EnvelopeBodyName(envelope.body_case()) + " with no request outstanding", true);
       return;
     }
     outstanding_ = proto::Envelope::BODY_NOT_SET;
@@ -317,7 +311,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
 
   void OnHandshakeFrame(const proto::Envelope& envelope) {
     if (!envelope.has_hello()) {
-      Fail("the first frame must be a Hello, not " + BodyName(envelope.body_case()), true);
+      Fail("the first frame must be a Hello, not " + proto::EnvelopeBodyName(envelope.body_case()), true);
       return;
     }
     const core::StatusOr<int> rover = core_->Admit(shared_from_this(), envelope.hello());
@@ -425,7 +419,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
   }
   void OnReplyDeadline() {
     if (phase_ != Phase::kJoined || outstanding_ == proto::Envelope::BODY_NOT_SET) return;
-    Fail("no answer to " + BodyName(outstanding_) + " within " +
+    Fail("no answer to " + proto::EnvelopeBodyName(outstanding_) + " within " +
              Millis(core_->options.reply_deadline) + " (reply_deadline)",
          true);
   }

@@ -2,6 +2,12 @@
 
 namespace roverloop::proto {
 
+std::string EnvelopeBodyName(Envelope::BodyCase body) {
+  if (body == Envelope::BODY_NOT_SET) return "an empty envelope";
+  const auto* field = Envelope::descriptor()->FindFieldByNumber(static_cast<int>(body));
+  return field != nullptr ? field->name() : "field " + std::to_string(static_cast<int>(body));
+}
+
 namespace {
 
 uint32_t ReadLength(const std::string& buffer) {

@@ -22,6 +22,10 @@ inline constexpr size_t kMaxHandshakeFrameBytes = 4u << 10;
 /// Bytes of the length prefix.
 inline constexpr size_t kFrameHeaderBytes = 4;
 
+/// The name of an envelope's body field, e.g. "observation"; "an empty envelope" for
+/// none (for messages about what arrived).
+std::string EnvelopeBodyName(Envelope::BodyCase body);
+
 /// The frame of `envelope`: its length prefix and its bytes.
 std::string EncodeFrame(const Envelope& envelope);
 
