@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <istream>
 #include <sstream>
 #include <vector>
 
@@ -12,11 +13,10 @@ namespace {
 // The whitespace-separated integers of a file, each with its 1-based line.
 class NumberStream {
  public:
-  static StatusOr<NumberStream> Open(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) return Status::Error(path + ": cannot open the file");
+  // The words of `in`; `name` starts every error message.
+  static NumberStream Read(std::istream& in, const std::string& name) {
     NumberStream stream;
-    stream.name_ = std::filesystem::path(path).filename().string();
+    stream.name_ = name;
     std::string line;
     for (int number = 1; std::getline(in, line); ++number) {
       std::istringstream words(line);
@@ -26,6 +26,9 @@ class NumberStream {
     }
     return stream;
   }
+
+  // How many numbers are left to read.
+  size_t remaining() const { return words_.size() - next_; }
 
   // Reads the next integer, which must be in [lo, hi], into `value`; `what` says what
   // it should be. On false, error() says why.
@@ -92,11 +95,27 @@ constexpr int64_t kMaxTime = int64_t{1} << 40;
 }  // namespace
 
 StatusOr<RobotProblem> ReadBilgeUlusoy(const std::string& jobset_path, const std::string& layout_path) {
-  StatusOr<NumberStream> layout_or = NumberStream::Open(layout_path);
-  if (!layout_or.ok()) return layout_or.status();
-  NumberStream& layout = *layout_or;
+  std::ifstream layout(layout_path);
+  if (!layout) return Status::Error(layout_path + ": cannot open the file");
+  std::ifstream jobset(jobset_path);
+  if (!jobset) return Status::Error(jobset_path + ": cannot open the file");
+  return ReadBilgeUlusoy(jobset, std::filesystem::path(jobset_path).filename().string(), layout,
+                         std::filesystem::path(layout_path).filename().string());
+}
+
+StatusOr<RobotProblem> ReadBilgeUlusoy(std::istream& jobset_in, const std::string& jobset_name,
+                                       std::istream& layout_in, const std::string& layout_name) {
+  NumberStream layout = NumberStream::Read(layout_in, layout_name);
   int64_t nodes = 0;
+  const int size_line = layout.line();
   if (!layout.Read("the matrix size (1 + number of machines)", 2, kMaxCount, &nodes)) return layout.error();
+  // Refuse a size the file cannot hold before allocating the matrix for it.
+  if (static_cast<uint64_t>(nodes) * static_cast<uint64_t>(nodes) > layout.remaining()) {
+    return Status::Error(layout.name() + ":" + std::to_string(size_line) + ": the matrix size is " +
+                         std::to_string(nodes) + ", so " + std::to_string(nodes * nodes) +
+                         " travel times must follow, but the file holds only " +
+                         std::to_string(layout.remaining()) + " more numbers");
+  }
   std::vector<std::vector<Time>> travel(static_cast<size_t>(nodes), std::vector<Time>(static_cast<size_t>(nodes)));
   for (int64_t i = 0; i < nodes; ++i) {
     for (int64_t j = 0; j < nodes; ++j) {
@@ -124,9 +143,7 @@ StatusOr<RobotProblem> ReadBilgeUlusoy(const std::string& jobset_path, const std
     }
   }
 
-  StatusOr<NumberStream> jobset_or = NumberStream::Open(jobset_path);
-  if (!jobset_or.ok()) return jobset_or.status();
-  NumberStream& jobset = *jobset_or;
+  NumberStream jobset = NumberStream::Read(jobset_in, jobset_name);
   int64_t num_jobs = 0;
   if (!jobset.Read("the number of jobs", 1, kMaxCount, &num_jobs)) return jobset.error();
   const int header_line = jobset.line();
@@ -144,8 +161,8 @@ StatusOr<RobotProblem> ReadBilgeUlusoy(const std::string& jobset_path, const std
 
   RobotProblem problem;
   Status jobset_error;
-  problem.name = std::filesystem::path(jobset_path).stem().string() + "+" +
-                 std::filesystem::path(layout_path).stem().string();
+  problem.name = std::filesystem::path(jobset_name).stem().string() + "+" +
+                 std::filesystem::path(layout_name).stem().string();
   problem.sites.push_back({"LU", 0.0, 0.0});
   for (int64_t m = 1; m <= num_machines; ++m) {
     problem.sites.push_back({"M" + std::to_string(m), static_cast<double>(m), 0.0});

@@ -9,6 +9,7 @@
 /// Layout: `n`, then the n x n travel times, node 0 the load/unload (L/U) station and
 /// nodes 1..n-1 the machines; the matrix may be asymmetric.
 
+#include <istream>
 #include <string>
 
 #include "core/robot_problem.h"
@@ -28,6 +29,13 @@ namespace roverloop::core {
 ///    and an ample battery (the n_agvs of the file is ignored).
 /// Errors name the file and line and say what was expected, e.g.
 /// "Jobset01.txt:3: job 2, operation 1: machine 7 is not in 1..4".
+/// A file that cannot be opened gives "<path>: cannot open the file". A layout whose
+/// size n announces more than the n x n times the file holds is refused before anything
+/// is allocated for it.
 StatusOr<RobotProblem> ReadBilgeUlusoy(const std::string& jobset_path, const std::string& layout_path);
+/// As ReadBilgeUlusoy(paths), from streams: `jobset_name` and `layout_name` (file names)
+/// start the error messages and name the problem after their stems.
+StatusOr<RobotProblem> ReadBilgeUlusoy(std::istream& jobset, const std::string& jobset_name,
+                                       std::istream& layout, const std::string& layout_name);
 
 }  // namespace roverloop::core

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "core/robot_model.h"
@@ -104,6 +105,52 @@ TEST(FmsReaderErrors, NotANumberInTheLayout) {
   ASSERT_FALSE(problem.ok());
   EXPECT_EQ(problem.status().message(),
             "LayoutX.txt:3: expected travel time from node 1 to node 1 (an integer), found 'x'");
+}
+
+TEST(FmsReaderErrors, LayoutSizeOverWhatTheFileHolds) {
+  // A layout of only "100000" used to allocate a
+  // 100000 x 100000 matrix (80 GB) before reading its first time.
+  std::istringstream layout("100000\n");
+  std::istringstream jobset("1 4 2\n1 1 1 5\n");
+  StatusOr<RobotProblem> problem = ReadBilgeUlusoy(jobset, "Jobset.txt", layout, "Huge.txt");
+  ASSERT_FALSE(problem.ok());
+  EXPECT_EQ(problem.status().message(),
+            "Huge.txt:1: the matrix size is 100000, so 10000000000 travel times must follow, but the file "
+            "holds only 0 more numbers");
+  std::istringstream short_layout("3\n0 1 1\n1 0 1\n");
+  std::istringstream two_jobs("1 2 2\n1 1 1 5\n");
+  problem = ReadBilgeUlusoy(two_jobs, "Two.txt", short_layout, "Short.txt");
+  ASSERT_FALSE(problem.ok());
+  EXPECT_EQ(problem.status().message(),
+            "Short.txt:1: the matrix size is 3, so 9 travel times must follow, but the file holds only 6 more "
+            "numbers");
+}
+
+TEST(FmsReader, StreamsReadAsTheFiles) {
+  const std::string jobset_text = "2 4 2\n2 1 1 5 1 2 6\n1 1 4 3\n";
+  const std::string layout_path = WriteFile("Layout.txt", kLayout);
+  const std::string jobset_path = WriteFile("Jobset.txt", jobset_text);
+  StatusOr<RobotProblem> from_files = ReadBilgeUlusoy(jobset_path, layout_path);
+  ASSERT_TRUE(from_files.ok()) << from_files.status().message();
+  std::istringstream layout(kLayout);
+  std::istringstream jobset(jobset_text);
+  StatusOr<RobotProblem> from_streams = ReadBilgeUlusoy(jobset, "Jobset.txt", layout, "Layout.txt");
+  ASSERT_TRUE(from_streams.ok()) << from_streams.status().message();
+  EXPECT_EQ(from_streams->name, "Jobset+Layout");
+  EXPECT_EQ(from_streams->name, from_files->name);
+  ASSERT_EQ(from_streams->jobs.size(), 2u);
+  ASSERT_EQ(from_streams->jobs[0].operations.size(), 2u);
+  EXPECT_EQ(from_streams->jobs[0].operations[1].facility, 1);
+  EXPECT_EQ(from_streams->jobs[0].operations[1].processing, 6);
+  EXPECT_EQ(from_streams->jobs[1].operations[0].facility, 3);
+  EXPECT_EQ(from_streams->travel, from_files->travel);
+}
+
+TEST(FmsReaderErrors, MissingFile) {
+  const std::string layout = WriteFile("Layout.txt", kLayout);
+  StatusOr<RobotProblem> problem = ReadBilgeUlusoy("/nonexistent/Jobset.txt", layout);
+  ASSERT_FALSE(problem.ok());
+  EXPECT_EQ(problem.status().message(), "/nonexistent/Jobset.txt: cannot open the file");
 }
 
 }  // namespace
