@@ -16,7 +16,6 @@ namespace {
 constexpr int kMaxJobs = 10000;
 constexpr int kMaxFacilities = 1000;
 constexpr int kMaxCapacity = 1000;
-constexpr int kMaxRovers = 100;
 constexpr int64_t kSquareSide = 200;  // metres
 // Energy of one load or unload per unit of energy scale: more than any trip in the
 // square costs (283 m at 1 unit per metre), so arm work dominates and a tight battery

@@ -727,10 +727,36 @@ void ValidateEvents(const google::protobuf::RepeatedPtrField<Event>& events,
   }
 }
 
+// The counts that size the robot problem's matrices; false when one is over its limit.
+bool ValidateSizes(const Scenario& scenario, ErrorList& errors) {
+  const int64_t sites = scenario.sites_size();
+  const int64_t rovers = scenario.rovers_size();
+  bool ok = true;
+  if (sites > kMaxSites) {
+    errors.Add("sites has " + Num(sites) + " entries: at most " + Num(kMaxSites) +
+               " (each rover gets sites x sites travel and energy matrices); merge sites or "
+               "split the scenario");
+    ok = false;
+  }
+  if (rovers > kMaxRovers) {
+    errors.Add("rovers has " + Num(rovers) + " entries: at most " + Num(kMaxRovers) +
+               "; split the scenario");
+    ok = false;
+  }
+  if (ok && rovers * sites * sites > kMaxTravelEntries) {
+    errors.Add(Num(rovers) + " rovers x " + Num(sites) + " x " + Num(sites) + " sites = " +
+               Num(rovers * sites * sites) + " travel matrix entries: at most " +
+               Num(kMaxTravelEntries) + "; use fewer rovers or sites");
+    ok = false;
+  }
+  return ok;
+}
+
 }  // namespace
 
 core::Status ValidateScenario(const Scenario& scenario) {
   ErrorList errors;
+  if (!ValidateSizes(scenario, errors)) return errors.ToStatus();
   const Names names = CollectNames(scenario, errors);
   ValidateSites(scenario, errors);
   ValidateTerrain(scenario, errors);

@@ -21,10 +21,20 @@ inline constexpr int64_t kMaxScenarioTime = 1'000'000'000'000;  // 1e12
 inline constexpr int64_t kMaxBatteryCapacity = 1'000'000'000'000'000;  // 1e15
 /// Largest |coordinate| of a site or a terrain vertex, metres.
 inline constexpr double kMaxCoordinate = 1e9;
+/// Most sites a scenario may have: the robot problem holds, per rover, a travel and an
+/// energy matrix of sites x sites entries, closed under shortest paths in sites^3 steps.
+inline constexpr int kMaxSites = 2000;
+/// Most rovers a scenario may have (also the generator's limit).
+inline constexpr int kMaxRovers = 100;
+/// Most entries rovers x sites x sites of those matrices (2 GB for the two of 8 bytes).
+inline constexpr int64_t kMaxTravelEntries = 125'000'000;
 
 /// Checks every semantic rule of `scenario` and returns ok, or an error listing all
 /// the broken rules, one per line (at most about 50; a last line counts the rest).
 /// The rules, by part:
+/// - sizes, checked first (over a limit, nothing else is checked, as the other rules
+///   take sites x sites steps): at most kMaxSites sites, kMaxRovers rovers and
+///   kMaxTravelEntries rovers x sites x sites.
 /// - sites: at least one; unique non-empty names; finite coordinates within
 ///   +-kMaxCoordinate.
 /// - terrain: unique non-empty names; one region (rectangle with min < max, or polygon

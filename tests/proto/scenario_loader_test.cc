@@ -194,6 +194,44 @@ TEST(MakeRobotProblemTest, InvalidScenarioGivesTheValidationErrors) {
   EXPECT_EQ(problem.status().message(), "rovers[0] 'fast': speed = 0: must be > 0 and finite");
 }
 
+TEST(MakeRobotProblemTest, TooManySitesIsRefusedBeforeAnyMatrixIsBuilt) {
+  // 20,000 sites used to build 20000 x 20000 matrices (gigabytes) per rover.
+  Scenario scenario = Parse(kRectangle);
+  for (int i = scenario.sites_size(); i < 20000; ++i) {
+    Site* site = scenario.add_sites();
+    site->set_name("s" + std::to_string(i));
+    site->set_x(i);
+  }
+  core::StatusOr<core::RobotProblem> problem = MakeRobotProblem(scenario);
+  ASSERT_FALSE(problem.ok());
+  EXPECT_EQ(problem.status().message(),
+            "sites has 20000 entries: at most 2000 (each rover gets sites x sites travel and "
+            "energy matrices); merge sites or split the scenario");
+}
+
+TEST(MakeRobotProblemTest, TooManyRoversOrMatrixEntriesIsRefused) {
+  Scenario scenario = Parse(kRectangle);
+  for (int i = scenario.rovers_size(); i < 101; ++i) {
+    *scenario.add_rovers() = scenario.rovers(0);
+    scenario.mutable_rovers(i)->set_name("r" + std::to_string(i));
+  }
+  EXPECT_EQ(ValidateScenario(scenario).message(),
+            "rovers has 101 entries: at most 100; split the scenario");
+
+  // 40 rovers over 2000 sites: each count within its limit, the product not.
+  scenario = Parse(kRectangle);
+  for (int i = scenario.rovers_size(); i < 40; ++i) {
+    *scenario.add_rovers() = scenario.rovers(0);
+    scenario.mutable_rovers(i)->set_name("r" + std::to_string(i));
+  }
+  for (int i = scenario.sites_size(); i < 2000; ++i) {
+    scenario.add_sites()->set_name("s" + std::to_string(i));
+  }
+  EXPECT_EQ(MakeRobotProblem(scenario).status().message(),
+            "40 rovers x 2000 x 2000 sites = 160000000 travel matrix entries: at most "
+            "125000000; use fewer rovers or sites");
+}
+
 bool SatisfiesTriangleInequality(const std::vector<std::vector<core::Time>>& t) {
   for (size_t a = 0; a < t.size(); ++a) {
     for (size_t b = 0; b < t.size(); ++b) {
