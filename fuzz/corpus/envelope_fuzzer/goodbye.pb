@@ -1,0 +1,2 @@
+"
+deadline missed

@@ -1,0 +1,3 @@
+B
+robot
+bench_spec0‚

@@ -1,0 +1,2 @@
+R
+robotsample1@ŠLHÈLP
