@@ -1,6 +1,7 @@
 #include "cli/solve_command.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -221,34 +222,45 @@ struct BestKnownTable {
   }
 };
 
-std::optional<BestKnownTable> ReadBestKnown(const fs::path& dir) {
+// The table of `dir` or its parent; none when neither has one. Errors: a bound that is
+// neither an integer nor NA (or empty).
+core::StatusOr<std::optional<BestKnownTable>> ReadBestKnown(const fs::path& dir) {
   for (const fs::path& folder : {dir, dir.parent_path()}) {
-    std::ifstream in(folder / "BEST_KNOWN.tsv");
+    const fs::path path = folder / "BEST_KNOWN.tsv";
+    std::ifstream in(path);
     if (!in) continue;
     BestKnownTable table;
     table.folder = folder;
     std::string line;
     std::getline(in, line);  // header
-    while (std::getline(in, line)) {
+    for (int number = 2; std::getline(in, line); ++number) {
       std::vector<std::string> cells;
       std::stringstream row(line);
       std::string cell;
       while (std::getline(row, cell, '\t')) cells.push_back(cell);
       if (cells.size() < 6) continue;
       BestKnown known;
-      auto number = [](const std::string& s) -> std::optional<int64_t> {
+      core::Status error;
+      auto bound = [&](const std::string& column, const std::string& s) -> std::optional<int64_t> {
         if (s.empty() || s == "NA") return std::nullopt;
-        return std::stoll(s);
+        int64_t value = 0;
+        const auto [end, code] = std::from_chars(s.data(), s.data() + s.size(), value);
+        if (code != std::errc() || end != s.data() + s.size()) {
+          error = core::Status::Error(path.string() + ":" + std::to_string(number) + ": " + column + " = '" + s +
+                                      "': must be an integer or NA");
+        }
+        return value;
       };
-      known.lower = number(cells[3]);
-      known.upper = number(cells[4]);
+      known.lower = bound("lower_bound", cells[3]);
+      known.upper = bound("upper_bound", cells[4]);
+      if (!error.ok()) return error;
       known.optimal = cells[5] == "yes";
       known.infeasible = cells[5] == "infeasible";
       table.rows[cells[0]] = known;
     }
-    return table;
+    return std::optional<BestKnownTable>(std::move(table));
   }
-  return std::nullopt;
+  return std::optional<BestKnownTable>();
 }
 
 // Orders "PSP2" before "PSP10": digit runs compare as numbers.
@@ -383,7 +395,12 @@ int RunBench(const SolveFlags& flags) {
   }
   // The instances: (name in the table, what LoadInstance reads), in natural order.
   std::vector<std::pair<std::string, std::string>> items;
-  const std::optional<BestKnownTable> table = ReadBestKnown(dir);
+  const core::StatusOr<std::optional<BestKnownTable>> table_or = ReadBestKnown(dir);
+  if (!table_or.ok()) {
+    std::cerr << "roverloop bench: " << table_or.status().message() << "\n";
+    return 1;
+  }
+  const std::optional<BestKnownTable>& table = *table_or;
   if (flags.format_name == kFmsFormat) {
     // Every job set with every layout of the folder, named "Jobset01+Layout1".
     std::vector<fs::path> jobsets, layouts;
