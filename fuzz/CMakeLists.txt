@@ -23,10 +23,12 @@ target_compile_definitions(event_script_fuzzer PRIVATE
 
 roverloop_add_fuzzer(benchmark_readers_fuzzer roverloop_core)
 
-roverloop_add_fuzzer(envelope_fuzzer roverloop_coordinator roverloop_proto)
+roverloop_add_fuzzer(envelope_fuzzer roverloop_coordinator roverloop_agents roverloop_proto)
+target_compile_definitions(envelope_fuzzer PRIVATE
+  ROVERLOOP_LAB_SINGLE="${PROJECT_SOURCE_DIR}/scenarios/lab-single.textproto")
 
-# The decoder's implementation is written on branch `wire`; until it is merged there is
-# nothing to fuzz.
+# The decoder's implementation came from branch `wire`; a checkout without it has
+# nothing to fuzz here.
 if(EXISTS ${PROJECT_SOURCE_DIR}/proto/link_frame.cc)
   roverloop_add_fuzzer(frame_decoder_fuzzer roverloop_proto)
 else()
