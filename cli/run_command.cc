@@ -480,15 +480,16 @@ void AddRunCommands(CLI::App& app) {
   coordinator_flags->command = "coordinator";
   CLI::App* serve = app.add_subcommand("coordinator", "Host a mission for agents that join over TCP, then run it");
   AddMissionOptions(serve, *coordinator_flags);
+  coordinator_flags->listen = "127.0.0.1:7400";
   serve->add_option("--listen", coordinator_flags->listen, "HOST:PORT to listen on (port 0: any free port)")
-      ->required();
+      ->capture_default_str();
   serve->callback([coordinator_flags] { throw CLI::RuntimeError(RunMission(*coordinator_flags)); });
 
-  auto connect = std::make_shared<std::string>();
+  auto connect = std::make_shared<std::string>("127.0.0.1:7400");
   auto rover = std::make_shared<std::string>();
   auto token = std::make_shared<std::string>();
   CLI::App* agent = app.add_subcommand("agent", "Join a coordinator over TCP as one rover's agent");
-  agent->add_option("--connect", *connect, "The coordinator's HOST:PORT")->required();
+  agent->add_option("--connect", *connect, "The coordinator's HOST:PORT")->capture_default_str();
   agent->add_option("--rover", *rover, "The rover to drive (default: the first not yet joined)");
   agent->add_option("--token", *token, "The coordinator's shared token");
   agent->callback([connect, rover, token] { throw CLI::RuntimeError(RunAgent(*connect, *rover, *token)); });
