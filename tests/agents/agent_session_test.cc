@@ -135,8 +135,8 @@ TEST(AgentSession, AResumedPlanStartsFromWhereTheItemsAre) {
   for (const proto::PlannedActivity& a : plan.plan_reply().activities()) {
     EXPECT_GE(a.start(), 500) << a.activity().ShortDebugString();
     if (a.activity().job() != "j1") continue;
-    j1_load = j1_load || a.activity().kind() == proto::ActivityRef::LOAD && a.activity().index() == 0;
-    j1_unload = j1_unload || a.activity().kind() == proto::ActivityRef::UNLOAD && a.activity().index() == 1;
+    j1_load = j1_load || (a.activity().kind() == proto::ActivityRef::LOAD && a.activity().index() == 0);
+    j1_unload = j1_unload || (a.activity().kind() == proto::ActivityRef::UNLOAD && a.activity().index() == 1);
   }
   EXPECT_FALSE(j1_load) << "the item is on board: no load";
   EXPECT_TRUE(j1_unload);
