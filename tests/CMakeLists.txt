@@ -6,3 +6,10 @@ add_subdirectory(agents)
 add_subdirectory(world)
 add_subdirectory(coordinator)
 add_subdirectory(layout)
+
+# Parameterised suites print their parameters by name (a PrintTo per parameter struct): no
+# ctest name shows a parameter's raw bytes, which change from build to build.
+add_test(NAME CtestNames.NoParameterPrintedAsRawBytes
+         COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${CMAKE_BINARY_DIR} -N)
+set_tests_properties(CtestNames.NoParameterPrintedAsRawBytes PROPERTIES
+                     FAIL_REGULAR_EXPRESSION "-byte object <")

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -476,9 +477,23 @@ TEST(RoverAgentTest, WithoutEventsExecutionFollowsThePlan) {
   EXPECT_EQ(unloads, 4);
 }
 
-class StrategyTest : public ::testing::TestWithParam<std::tuple<RepairStrategy, bool>> {
+// A repair strategy, with or without IFLAT after the repair.
+struct StrategyCase {
+  RepairStrategy strategy;
+  bool iflat;
+};
+
+// The case's name in ctest: "local", "globalWithIflat", ...
+std::string CaseName(const StrategyCase& c) {
+  return std::string(RepairStrategyName(c.strategy)) + (c.iflat ? "WithIflat" : "");
+}
+
+// ctest shows the case by name, not by its bytes.
+void PrintTo(const StrategyCase& c, std::ostream* out) { *out << CaseName(c); }
+
+class StrategyTest : public ::testing::TestWithParam<StrategyCase> {
  protected:
-  AgentOptions options() const { return Options(std::get<0>(GetParam()), std::get<1>(GetParam())); }
+  AgentOptions options() const { return Options(GetParam().strategy, GetParam().iflat); }
 };
 
 TEST_P(StrategyTest, DurationChangeIsRepairedAndEveryJobCompletes) {
@@ -493,7 +508,7 @@ TEST_P(StrategyTest, DurationChangeIsRepairedAndEveryJobCompletes) {
   EXPECT_EQ(repair.time(), 1);
   EXPECT_EQ(repair.cause(), "duration change of rock.P1 (+9)");
   EXPECT_TRUE(repair.succeeded());
-  EXPECT_EQ(repair.strategy(), std::get<0>(GetParam()) == RepairStrategy::kGlobal ? proto::RepairRecord::GLOBAL
+  EXPECT_EQ(repair.strategy(), GetParam().strategy == RepairStrategy::kGlobal ? proto::RepairRecord::GLOBAL
                                                                                  : proto::RepairRecord::LOCAL);
   EXPECT_EQ(repair.rover(), "r1");
   EXPECT_EQ(agent.report().repairs.size(), agent.report().repair_wall_seconds.size());
@@ -624,14 +639,11 @@ TEST_P(StrategyTest, BreakdownPastTheHorizonFailsTheMissionWithAReason) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Strategies, StrategyTest,
-                         ::testing::Values(std::make_tuple(RepairStrategy::kLocal, false),
-                                           std::make_tuple(RepairStrategy::kGlobal, false),
-                                           std::make_tuple(RepairStrategy::kLocal, true),
-                                           std::make_tuple(RepairStrategy::kGlobal, true)),
-                         [](const auto& param_info) {
-                           return std::string(RepairStrategyName(std::get<0>(param_info.param))) +
-                                  (std::get<1>(param_info.param) ? "WithIflat" : "");
-                         });
+                         ::testing::Values(StrategyCase{RepairStrategy::kLocal, false},
+                                           StrategyCase{RepairStrategy::kGlobal, false},
+                                           StrategyCase{RepairStrategy::kLocal, true},
+                                           StrategyCase{RepairStrategy::kGlobal, true}),
+                         [](const auto& param_info) { return CaseName(param_info.param); });
 
 TEST(RoverAgentTest, SameInputsGiveTheSameCommands) {
   const core::RobotProblem problem = MakeProblem();
