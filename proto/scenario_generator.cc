@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "core/check.h"
-#include "proto/energy_bounds.h"
+#include "core/energy_bounds.h"
 #include "proto/scenario_loader.h"
 
 namespace roverloop::proto {
@@ -60,10 +60,10 @@ void SetEnergy(Scenario& scenario, int64_t scale, int64_t k) {
   }
 }
 
-MissionEnergyBounds BoundsOf(const Scenario& scenario) {
+core::MissionEnergyBounds BoundsOf(const Scenario& scenario) {
   core::StatusOr<core::RobotProblem> problem = MakeRobotProblem(scenario);
   ROVERLOOP_CHECK(problem.ok());
-  return CalcMissionEnergyBounds(*problem);
+  return core::CalcMissionEnergyBounds(*problem);
 }
 
 }  // namespace
@@ -159,7 +159,7 @@ Scenario MakeGeneratedScenario(const GeneratorOptions& options) {
   if (options.battery == BatteryRegime::kLoose) {
     // Measure with an ample battery, then keep just more than the worst case.
     SetEnergy(scenario, 1, kMaxBatteryCapacity / 4);
-    const MissionEnergyBounds bounds = BoundsOf(scenario);
+    const core::MissionEnergyBounds bounds = BoundsOf(scenario);
     int64_t need = 0;
     for (int64_t energy : bounds.max_rover_energy) need = std::max(need, energy);
     SetEnergy(scenario, 1, std::max<int64_t>(1, (need + 2) / 3));
@@ -175,7 +175,7 @@ Scenario MakeGeneratedScenario(const GeneratorOptions& options) {
     SetEnergy(scenario, scale, kMaxBatteryCapacity / 4);
     const core::StatusOr<core::RobotProblem> problem = MakeRobotProblem(scenario);
     ROVERLOOP_CHECK(problem.ok());
-    const MissionEnergyBounds bounds = CalcMissionEnergyBounds(*problem);
+    const core::MissionEnergyBounds bounds = core::CalcMissionEnergyBounds(*problem);
     int64_t single = kArmEnergy * scale;
     for (const auto& row : problem->transport_energy[0]) {
       for (int64_t energy : row) single = std::max(single, energy);

@@ -11,15 +11,15 @@
 
 namespace roverloop::proto {
 
-/// How the battery compares with what the mission needs (see MissionEnergyBounds).
+/// How the battery compares with what the mission needs (see core::MissionEnergyBounds).
 enum class BatteryRegime {
   /// Some rover must wait to recharge during the mission: no schedule reaches the
-  /// battery-free serial makespan (MissionEnergyBounds::must_wait_to_recharge), yet
+  /// battery-free serial makespan (core::MissionEnergyBounds::must_wait_to_recharge), yet
   /// every single load, unload and trip fits in the usable battery, so the mission is
   /// feasible by waiting.
   kTight,
   /// No rover ever has to wait: each starts with more usable energy than it could spend
-  /// in any schedule (MissionEnergyBounds::never_waits_to_recharge).
+  /// in any schedule (core::MissionEnergyBounds::never_waits_to_recharge).
   kLoose,
 };
 

@@ -102,7 +102,7 @@ bool IsSource(const fs::path& path) {
 TEST(LayoutRules, CoreIncludesOnlyCoreAndTheStandardLibrary) {
   EXPECT_EQ(CalcViolation(Include("core/esta.cc", "core/model.h")), "");
   EXPECT_EQ(CalcViolation(Include("core/esta.cc", "vector", true)), "");
-  EXPECT_NE(CalcViolation(Include("core/esta.cc", "proto/energy_bounds.h")), "");
+  EXPECT_NE(CalcViolation(Include("core/esta.cc", "proto/scenario_loader.h")), "");
   EXPECT_NE(CalcViolation(Include("core/esta.h", "world/world.h")), "");
   EXPECT_NE(CalcViolation(Include("core/esta.cc", "agents/dispatcher.h")), "");
   EXPECT_NE(CalcViolation(Include("core/esta.cc", "proto/scenario.pb.h")), "");

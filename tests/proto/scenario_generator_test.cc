@@ -5,7 +5,7 @@
 #include <set>
 #include <string>
 
-#include "proto/energy_bounds.h"
+#include "core/energy_bounds.h"
 #include "proto/scenario_loader.h"
 
 namespace roverloop::proto {
@@ -98,7 +98,7 @@ TEST(MakeGeneratedScenarioTest, ValidTightOrLooseAndMetricForManySeedsAndAllComb
                   }
                 }
               }
-              const MissionEnergyBounds bounds = CalcMissionEnergyBounds(*problem);
+              const core::MissionEnergyBounds bounds = core::CalcMissionEnergyBounds(*problem);
               if (battery == BatteryRegime::kTight) {
                 ASSERT_TRUE(bounds.must_wait_to_recharge());
                 ASSERT_FALSE(bounds.never_waits_to_recharge());

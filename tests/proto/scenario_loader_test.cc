@@ -9,7 +9,7 @@
 #include <random>
 #include <string>
 
-#include "proto/energy_bounds.h"
+#include "core/energy_bounds.h"
 
 namespace roverloop::proto {
 namespace {
@@ -254,7 +254,7 @@ TEST(ReferenceScenarioTest, LabSingleLoadsValidatesAndIsTight) {
     EXPECT_GE(job.operations.size(), 3u) << job.name;
     EXPECT_LE(job.operations.size(), 4u) << job.name;
   }
-  const MissionEnergyBounds bounds = CalcMissionEnergyBounds(*problem);
+  const core::MissionEnergyBounds bounds = core::CalcMissionEnergyBounds(*problem);
   EXPECT_TRUE(bounds.must_wait_to_recharge())
       << bounds.min_fleet_energy << " vs " << bounds.fleet_initial_usable << " + "
       << bounds.fleet_charge_rate << " * " << bounds.serial_makespan;

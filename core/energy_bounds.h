@@ -8,14 +8,14 @@
 
 #include "core/robot_problem.h"
 
-namespace roverloop::proto {
+namespace roverloop::core {
 
 /// Energy bounds of a mission, in energy units (time in time units). Sums saturate at
 /// INT64_MAX instead of overflowing.
 struct MissionEnergyBounds {
   /// Makespan of the serial schedule by rover 0 (each job in file order, one at a
   /// time, ignoring the battery): an upper bound on the battery-free optimum.
-  core::Time serial_makespan = 0;
+  Time serial_makespan = 0;
   /// A lower bound on the energy all rovers together spend in any schedule: every
   /// load and unload at the cheapest rover's price, plus a minimum spanning tree over
   /// the sites that must be visited (depots merged into one root) in the shortest-path
@@ -44,6 +44,6 @@ struct MissionEnergyBounds {
 };
 
 /// The bounds of `problem` (a problem MakeRobotProblem built; at least one rover).
-MissionEnergyBounds CalcMissionEnergyBounds(const core::RobotProblem& problem);
+MissionEnergyBounds CalcMissionEnergyBounds(const RobotProblem& problem);
 
-}  // namespace roverloop::proto
+}  // namespace roverloop::core

@@ -1,11 +1,11 @@
-#include "proto/energy_bounds.h"
+#include "core/energy_bounds.h"
 
 #include <algorithm>
 #include <limits>
 
 #include "core/check.h"
 
-namespace roverloop::proto {
+namespace roverloop::core {
 namespace {
 
 constexpr int64_t kSaturated = std::numeric_limits<int64_t>::max();
@@ -59,7 +59,7 @@ bool MissionEnergyBounds::never_waits_to_recharge() const {
   return true;
 }
 
-MissionEnergyBounds CalcMissionEnergyBounds(const core::RobotProblem& problem) {
+MissionEnergyBounds CalcMissionEnergyBounds(const RobotProblem& problem) {
   ROVERLOOP_CHECK(!problem.rovers.empty());
   ROVERLOOP_CHECK(problem.travel.size() == problem.rovers.size());
   ROVERLOOP_CHECK(problem.transport_energy.size() == problem.rovers.size());
@@ -67,14 +67,14 @@ MissionEnergyBounds CalcMissionEnergyBounds(const core::RobotProblem& problem) {
   const size_t n = problem.sites.size();
 
   // The serial schedule of rover 0: the arm waits out every travel and processing.
-  const core::RoverSpec& first = problem.rovers[0];
+  const RoverSpec& first = problem.rovers[0];
   const auto& travel = problem.travel[0];
   size_t at = static_cast<size_t>(first.depot);
-  core::Time t = 0;
-  for (const core::RobotJob& job : problem.jobs) {
+  Time t = 0;
+  for (const RobotJob& job : problem.jobs) {
     t += travel[at][static_cast<size_t>(job.origin)] + first.load_duration;
     at = static_cast<size_t>(job.origin);
-    for (const core::RobotOperation& operation : job.operations) {
+    for (const RobotOperation& operation : job.operations) {
       const size_t site =
           static_cast<size_t>(problem.facilities[static_cast<size_t>(operation.facility)].site);
       t += travel[at][site] + first.unload_duration + operation.processing + first.load_duration;
@@ -88,21 +88,21 @@ MissionEnergyBounds CalcMissionEnergyBounds(const core::RobotProblem& problem) {
   // Loads and unloads at the cheapest rover's price.
   int64_t cheapest_load = kSaturated;
   int64_t cheapest_unload = kSaturated;
-  for (const core::RoverSpec& rover : problem.rovers) {
+  for (const RoverSpec& rover : problem.rovers) {
     cheapest_load = std::min(cheapest_load, rover.energy_per_load);
     cheapest_unload = std::min(cheapest_unload, rover.energy_per_unload);
   }
   int64_t arm_activities = 0;  // loads plus unloads
   int64_t arm_energy = 0;
   std::vector<bool> required(n, false);
-  for (const core::RobotJob& job : problem.jobs) {
+  for (const RobotJob& job : problem.jobs) {
     const int64_t count = static_cast<int64_t>(job.operations.size()) + 1;
     arm_activities = SaturatingAdd(arm_activities, 2 * count);
     arm_energy = SaturatingAdd(arm_energy,
                                SaturatingMul(count, SaturatingAdd(cheapest_load, cheapest_unload)));
     required[static_cast<size_t>(job.origin)] = true;
     required[static_cast<size_t>(job.destination)] = true;
-    for (const core::RobotOperation& operation : job.operations) {
+    for (const RobotOperation& operation : job.operations) {
       required[static_cast<size_t>(
           problem.facilities[static_cast<size_t>(operation.facility)].site)] = true;
     }
@@ -122,7 +122,7 @@ MissionEnergyBounds CalcMissionEnergyBounds(const core::RobotProblem& problem) {
     }
   }
   std::vector<int64_t> root_cost(n, kSaturated);
-  for (const core::RoverSpec& rover : problem.rovers) {
+  for (const RoverSpec& rover : problem.rovers) {
     for (size_t i = 0; i < n; ++i)
       root_cost[i] = std::min(root_cost[i], cost[static_cast<size_t>(rover.depot)][i]);
   }
@@ -134,7 +134,7 @@ MissionEnergyBounds CalcMissionEnergyBounds(const core::RobotProblem& problem) {
       SaturatingAdd(arm_energy, CalcSpanningTreeWeight(nodes, cost, root_cost));
 
   for (size_t r = 0; r < problem.rovers.size(); ++r) {
-    const core::RoverSpec& rover = problem.rovers[r];
+    const RoverSpec& rover = problem.rovers[r];
     int64_t dearest_trip = 0;
     for (const auto& row : problem.transport_energy[r])
       dearest_trip = std::max(dearest_trip, *std::max_element(row.begin(), row.end()));
@@ -149,4 +149,4 @@ MissionEnergyBounds CalcMissionEnergyBounds(const core::RobotProblem& problem) {
   return bounds;
 }
 
-}  // namespace roverloop::proto
+}  // namespace roverloop::core
