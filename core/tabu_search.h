@@ -12,8 +12,9 @@
 /// first or last operation of a block into its interior. Moves are ranked by the
 /// head/tail estimate of Balas & Vazacopoulos (1998) (Taillard 1994 for swaps), which
 /// takes setup times into account, and the chosen move is then evaluated exactly,
-/// incrementally: the topological order is repaired around the one reversed arc
-/// (Pearce & Kelly 2006) and only heads and tails that can change are recomputed. A
+/// incrementally, on the SequenceGraph (core/sequence_graph.h): the topological order
+/// is repaired around the one reversed arc (Pearce & Kelly 2006) and only heads and
+/// tails that can change are recomputed. A
 /// tabu list forbids re-creating recently reversed arcs for a tenure drawn at random;
 /// a tabu move is allowed when it gives a makespan below the best (aspiration). After a
 /// stall the search restarts from an elite solution with a small random perturbation,
