@@ -63,9 +63,7 @@ World::Impl::Impl(const proto::Scenario& scenario, uint64_t seed, WorldOptions o
     facility_index[f.name()] = static_cast<int>(facilities.size());
     FacilityInfo info{f.name(), SiteOf(f.site())};
     facility_infos.push_back(info);
-    FacilityTruth truth;
-    truth.info = info;
-    facilities.push_back(std::move(truth));
+    facilities.emplace_back(info);
   }
   for (const proto::Job& j : scenario.jobs()) {
     job_index[j.name()] = static_cast<int>(jobs.size());
@@ -132,9 +130,7 @@ void World::Impl::Advance(core::Time dt) {
 void World::Impl::Progress(core::Time k) {
   // Facilities work during [now, now + k): NextChange() guarantees that no breakdown
   // starts or ends inside a jump, and that no process ends before its last unit.
-  for (FacilityTruth& f : facilities) {
-    if (f.processing_job >= 0 && f.Available(now)) f.remaining -= k;
-  }
+  for (Facility& f : facilities) f.Work(now, k);
   for (RoverTruth& r : rovers) r.battery.Charge(k);
   now += k;
   Settle();
@@ -149,8 +145,8 @@ bool World::Impl::Busy() const {
   for (const RoverTruth& r : rovers) {
     if (r.arm.active) return true;
   }
-  for (const FacilityTruth& f : facilities) {
-    if (f.processing_job >= 0 || !f.queue.empty()) return true;
+  for (const Facility& f : facilities) {
+    if (f.Busy()) return true;
   }
   return false;
 }
@@ -168,14 +164,7 @@ core::Time World::Impl::NextChange() const {
       consider(loss.to);
     }
   }
-  for (const FacilityTruth& f : facilities) {
-    for (const auto& [from, to] : f.breakdowns) {
-      consider(from);
-      consider(to);
-    }
-    if (f.processing_job >= 0 && f.Available(now)) consider(now + f.remaining);
-    if (f.processing_job < 0 && !f.queue.empty()) consider(f.queue.front().ready);
-  }
+  for (const Facility& f : facilities) consider(f.NextChange(now));
   return next;
 }
 
@@ -193,7 +182,7 @@ void World::Impl::Settle() {
       changed = true;
     }
     for (size_t r = 0; r < rovers.size(); ++r) changed |= SettleArm(static_cast<int>(r));
-    for (FacilityTruth& f : facilities) changed |= SettleFacility(f);
+    for (Facility& f : facilities) changed |= SettleFacility(f);
   }
 }
 
@@ -265,13 +254,8 @@ void World::Impl::TakeEffect(const proto::Event& e) {
           return;
         }
       }
-      for (FacilityTruth& f : facilities) {
-        for (QueuedItem& q : f.queue) {
-          if (q.key == key) {
-            q.ready += amount;
-            return;
-          }
-        }
+      for (Facility& f : facilities) {
+        if (f.DelayQueued(key, amount)) return;
       }
       known_delays[key] += amount;
       return;
@@ -285,19 +269,15 @@ void World::Impl::TakeEffect(const proto::Event& e) {
           return;
         }
       }
-      for (FacilityTruth& f : facilities) {
-        if (f.processing_job >= 0 && f.processing_key == key) {
-          f.remaining += extra;
-          return;
-        }
+      for (Facility& f : facilities) {
+        if (f.ExtendProcess(key, extra)) return;
       }
       known_extras[key] += extra;
       return;
     }
     case proto::Event::kFacilityBreakdown: {
       const proto::FacilityBreakdown& b = e.facility_breakdown();
-      facilities[static_cast<size_t>(facility_index.at(b.facility()))].breakdowns.emplace_back(
-          b.from(), b.to());
+      facilities[static_cast<size_t>(facility_index.at(b.facility()))].AddBreakdown(b.from(), b.to());
       return;
     }
     case proto::Event::kCapacityLoss: {
@@ -376,11 +356,11 @@ proto::Observation World::Impl::Observe(int rover) {
   if (site >= 0) o.set_at_site(sites[static_cast<size_t>(site)].name);
   for (proto::ActionReport& report : r.reports) *o.add_reports() = std::move(report);
   r.reports.clear();
-  for (const FacilityTruth& f : facilities) {
+  for (const Facility& f : facilities) {
     proto::FacilityState* s = o.add_facilities();
-    s->set_facility(f.info.name);
+    s->set_facility(f.info().name);
     s->set_available(f.Available(now));
-    if (f.processing_job >= 0) s->set_processing_job(jobs[static_cast<size_t>(f.processing_job)].name);
+    if (f.processing()) s->set_processing_job(jobs[static_cast<size_t>(f.processing_job())].name);
   }
   for (; r.events_seen < known_events.size(); ++r.events_seen) {
     *o.add_events() = known_events[r.events_seen];
@@ -418,11 +398,11 @@ uint64_t World::Impl::StateHash() const {
     h.Add(j.ops_done);
     h.Add(j.busy);
   }
-  for (const FacilityTruth& f : facilities) {
-    h.Add(f.processing_job);
-    h.Add(f.remaining);
-    h.Add(static_cast<int64_t>(f.breakdowns.size()));
-    for (const QueuedItem& q : f.queue) {
+  for (const Facility& f : facilities) {
+    h.Add(f.processing_job());
+    h.Add(f.remaining());
+    h.Add(static_cast<int64_t>(f.breakdowns().size()));
+    for (const QueuedItem& q : f.queue()) {
       h.Add(q.job);
       h.Add(q.ready);
     }
@@ -489,7 +469,7 @@ std::vector<ItemStatus> World::items() const {
         item.where = "is on board '" + item.on_board + "'";
         break;
       case ItemPlace::kInFacility:
-        item.in_facility = impl_->facilities[static_cast<size_t>(job.facility)].info.name;
+        item.in_facility = impl_->facilities[static_cast<size_t>(job.facility)].info().name;
         item.where = "is in '" + item.in_facility + "'";
         break;
       case ItemPlace::kAtSite:

@@ -2,6 +2,7 @@
 // the items, and how facilities process them. See world.h for the behaviour.
 
 #include <cmath>
+#include <optional>
 
 #include "world/world_state.h"
 
@@ -139,12 +140,12 @@ void World::Impl::StartArm(int rover, const proto::Command& command, bool is_loa
       case ItemPlace::kOnRover:
         return "is on board " + Quote(rovers[static_cast<size_t>(job.rover)].name);
       case ItemPlace::kInFacility: {
-        const FacilityTruth& f = facilities[static_cast<size_t>(job.facility)];
-        if (f.processing_job == j) {
-          return "is still being processed by " + Quote(f.info.name) + " (" +
-                 std::to_string(f.remaining) + " time units of work left)";
+        const Facility& f = facilities[static_cast<size_t>(job.facility)];
+        if (f.processing_job() == j) {
+          return "is still being processed by " + Quote(f.info().name) + " (" +
+                 std::to_string(f.remaining()) + " time units of work left)";
         }
-        return "waits to be processed by " + Quote(f.info.name);
+        return "waits to be processed by " + Quote(f.info().name);
       }
       case ItemPlace::kAtSite:
         break;
@@ -190,12 +191,12 @@ void World::Impl::StartArm(int rover, const proto::Command& command, bool is_loa
       return;
     }
     if (job.ops_done < ops) {
-      const FacilityTruth& f =
+      const Facility& f =
           facilities[static_cast<size_t>(job.operations[static_cast<size_t>(job.ops_done)].facility)];
-      if (f.info.site != site) {
+      if (f.info().site != site) {
         Refuse(rover, command,
-               "its next operation is on " + Quote(f.info.name) + " at " +
-                   Quote(sites[static_cast<size_t>(f.info.site)].name));
+               "its next operation is on " + Quote(f.info().name) + " at " +
+                   Quote(sites[static_cast<size_t>(f.info().site)].name));
         return;
       }
     } else if (site != job.destination) {
@@ -269,7 +270,7 @@ bool World::Impl::SettleArm(int rover) {
     queued.job = arm.job;
     queued.key = {arm.job, static_cast<int>(proto::ActivityRef::PROCESS), job.ops_done + 1};
     queued.ready = now + TakeKnown(known_delays, queued.key);
-    facilities[static_cast<size_t>(f)].queue.push_back(queued);
+    facilities[static_cast<size_t>(f)].Enqueue(queued);
   } else {
     job.place = ItemPlace::kAtSite;
     job.site = arm.site;
@@ -282,7 +283,7 @@ bool World::Impl::SettleArm(int rover) {
   return true;
 }
 
-bool World::Impl::SettleFacility(FacilityTruth& f) {
+bool World::Impl::SettleFacility(Facility& f) {
   auto make_report = [&](proto::ActionReport::Kind kind, int j, int index) {
     proto::ActionReport report;
     report.set_kind(kind);
@@ -290,31 +291,29 @@ bool World::Impl::SettleFacility(FacilityTruth& f) {
     report.set_job(jobs[static_cast<size_t>(j)].name);
     *report.mutable_activity() =
         MakeRef(jobs[static_cast<size_t>(j)].name, proto::ActivityRef::PROCESS, index);
-    report.set_site(sites[static_cast<size_t>(f.info.site)].name);
-    report.set_facility(f.info.name);
+    report.set_site(sites[static_cast<size_t>(f.info().site)].name);
+    report.set_facility(f.info().name);
     return report;
   };
 
-  if (f.processing_job >= 0) {
-    if (f.remaining > 0) return false;
-    JobTruth& job = jobs[static_cast<size_t>(f.processing_job)];
+  if (f.processing()) {
+    const int done = f.FinishIfDone();
+    if (done < 0) return false;
+    JobTruth& job = jobs[static_cast<size_t>(done)];
     ++job.ops_done;
     job.place = ItemPlace::kAtSite;
-    job.site = f.info.site;
+    job.site = f.info().site;
     job.facility = -1;
-    ReportToAll(make_report(proto::ActionReport::PROCESS_DONE, f.processing_job, job.ops_done));
-    f.processing_job = -1;
+    ReportToAll(make_report(proto::ActionReport::PROCESS_DONE, done, job.ops_done));
     return true;
   }
-  if (f.queue.empty() || f.queue.front().ready > now || !f.Available(now)) return false;
-  const QueuedItem next = f.queue.front();
-  f.queue.pop_front();
-  const JobTruth& job = jobs[static_cast<size_t>(next.job)];
-  f.processing_job = next.job;
-  f.processing_key = next.key;
-  f.remaining = job.operations[static_cast<size_t>(job.ops_done)].processing +
-                TakeKnown(known_extras, next.key);
-  ReportToAll(make_report(proto::ActionReport::PROCESS_STARTED, next.job, job.ops_done + 1));
+  const std::optional<QueuedItem> next = f.StartNextIfReady(now, [&](const QueuedItem& item) {
+    const JobTruth& job = jobs[static_cast<size_t>(item.job)];
+    return job.operations[static_cast<size_t>(job.ops_done)].processing + TakeKnown(known_extras, item.key);
+  });
+  if (!next) return false;
+  const JobTruth& job = jobs[static_cast<size_t>(next->job)];
+  ReportToAll(make_report(proto::ActionReport::PROCESS_STARTED, next->job, job.ops_done + 1));
   return true;
 }
 

@@ -1,19 +1,19 @@
 #pragma once
 /// Internal to roverloop_world: the truth behind World (its pimpl), shared by
 /// world.cc (clock, events, observations), world_drive.cc (the drive controller) and
-/// world_arm.cc (commands, arms, facilities). Not part of the public API. No Box2D
-/// type here either: the bodies live behind DrivePhysics.
+/// world_arm.cc (commands, arms, facilities; a facility's own state is Facility in
+/// world/facility.h). Not part of the public API. No Box2D type here either: the bodies
+/// live behind DrivePhysics.
 
-#include <deque>
 #include <map>
 #include <string>
-#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "core/random.h"
 #include "world/battery.h"
 #include "world/drive_physics.h"
+#include "world/facility.h"
 #include "world/terrain_map.h"
 #include "world/world.h"
 
@@ -51,34 +51,6 @@ struct CapacityLossTruth {
   int amount = 0;
   core::Time from = 0;
   core::Time to = 0;
-};
-
-/// (job index, ActivityRef::Kind, index): identifies one activity of the problem.
-using ActivityKey = std::tuple<int, int, int>;
-
-/// An item waiting at a facility; it may start once `ready` (after any delay).
-struct QueuedItem {
-  int job = 0;
-  ActivityKey key;
-  core::Time ready = 0;
-};
-
-/// A facility: its queue, the item it processes and its known breakdowns.
-struct FacilityTruth {
-  FacilityInfo info;
-  std::deque<QueuedItem> queue;
-  int processing_job = -1;
-  ActivityKey processing_key;
-  core::Time remaining = 0;  // time units of work left on processing_job
-  std::vector<std::pair<core::Time, core::Time>> breakdowns;  // [from, to)
-
-  /// Not broken down at time `t`.
-  bool Available(core::Time t) const {
-    for (const auto& [from, to] : breakdowns) {
-      if (from <= t && t < to) return false;
-    }
-    return true;
-  }
 };
 
 /// What a rover's arm is doing: nothing, waiting out a delay, or acting.
@@ -157,7 +129,7 @@ struct World::Impl {
   void ReportToAll(const proto::ActionReport& report);
   void StartArm(int rover, const proto::Command& command, bool is_load);
   bool SettleArm(int rover);
-  bool SettleFacility(FacilityTruth& facility);
+  bool SettleFacility(Facility& facility);
 
   WorldOptions options;
   TerrainMap terrain;
@@ -166,7 +138,7 @@ struct World::Impl {
 
   std::vector<SiteInfo> sites;
   std::vector<FacilityInfo> facility_infos;
-  std::vector<FacilityTruth> facilities;
+  std::vector<Facility> facilities;
   std::vector<JobTruth> jobs;
   std::vector<RoverTruth> rovers;
   std::vector<std::string> rover_names;
