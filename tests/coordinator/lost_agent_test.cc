@@ -163,7 +163,9 @@ TEST(LostAgent, TheOnlyRoverLostForGoodLeavesEveryJobExplained) {
   EXPECT_TRUE(run.result.failed);
   EXPECT_NE(run.result.failure.find("lost agents"), std::string::npos) << run.result.failure;
   for (const JobOutcome& job : run.result.jobs) {
-    if (!job.delivered) EXPECT_NE(job.why.find("was lost at t="), std::string::npos) << job.why;
+    if (!job.delivered) {
+      EXPECT_NE(job.why.find("was lost at t="), std::string::npos) << job.why;
+    }
   }
 }
 
