@@ -17,6 +17,7 @@ namespace {
 constexpr size_t kMaxMessages = 50;
 constexpr int kMaxTriangleMessages = 5;
 constexpr size_t kMaxListedNames = 20;
+constexpr double kPi = 3.14159265358979323846;
 
 template <typename T>
 std::string Num(T value) {
@@ -350,7 +351,19 @@ std::vector<bool> ValidateRovers(const Scenario& scenario, const Names& names, E
     bool ok = names.sites.Resolve(where.Field("depot"), rover.depot(), errors) >= 0;
     const bool speed_ok = CheckPositive(where.Field("speed"), rover.speed(), errors);
     ok &= speed_ok;
-    if (rover.has_turn_rate()) ok &= CheckPositive(where.Field("turn_rate"), rover.turn_rate(), errors);
+    // The half turn before each drive (proto/scenario_loader.h: TurnRateOf), time units.
+    double turn = kPi;
+    bool turn_ok = true;
+    if (rover.has_turn_rate()) {
+      turn_ok = CheckPositive(where.Field("turn_rate"), rover.turn_rate(), errors);
+      if (turn_ok) turn = kPi / rover.turn_rate();
+      if (turn_ok && !(turn <= static_cast<double>(kMaxTravelTime))) {
+        errors.Add(where.Field("turn_rate") + " = " + Num(rover.turn_rate()) + " makes a half turn take " +
+                   Num(std::ceil(turn)) + " time units, above the limit of 1e9 per trip: raise turn_rate");
+        turn_ok = false;
+      }
+      ok &= turn_ok;
+    }
     ok &= CheckTime(where.Field("load_duration"), rover.load_duration(), errors);
     ok &= CheckTime(where.Field("unload_duration"), rover.unload_duration(), errors);
     ok &= CheckInRange(where.Field("capacity"), rover.capacity(), 1, 1'000'000,
@@ -416,10 +429,12 @@ std::vector<bool> ValidateRovers(const Scenario& scenario, const Names& names, E
         ok = false;
       }
     }
-    if (!scenario.has_travel() && speed_ok &&
-        longest / rover.speed() > static_cast<double>(kMaxScenarioTime)) {
+    // Planned travel is ceil(distance / speed + half turn): bounded here, it cannot
+    // overflow when the loader rounds it to whole time units.
+    if (!scenario.has_travel() && speed_ok && turn_ok &&
+        !(longest / rover.speed() + turn <= static_cast<double>(kMaxTravelTime))) {
       errors.Add(where.Field("speed") + " = " + Num(rover.speed()) + " makes " + longest_trip +
-                 " take more than 1e12 time units: raise speed");
+                 " take more than 1e9 time units, the limit per trip (turn included): raise speed");
       ok = false;
     }
     if (metre_ok && longest * rover.energy_per_metre() > static_cast<double>(kMaxBatteryCapacity)) {

@@ -17,6 +17,10 @@ namespace roverloop::proto {
 /// Largest time value a scenario may hold (durations, processing times, event times,
 /// travel times), time units. Keeps every sum the scheduler forms far from overflow.
 inline constexpr int64_t kMaxScenarioTime = 1'000'000'000'000;  // 1e12
+/// Longest single trip a rover may need, half turn included, time units: the world
+/// simulates every trip, so a rover that would turn or drive for longer (a turn rate of
+/// 1e-9 turns for 3e9 units) is refused, and travel times stay far from overflow.
+inline constexpr int64_t kMaxTravelTime = 1'000'000'000;  // 1e9
 /// Largest battery capacity, energy units.
 inline constexpr int64_t kMaxBatteryCapacity = 1'000'000'000'000'000;  // 1e15
 /// Largest |coordinate| of a site or a terrain vertex, metres.
@@ -47,8 +51,9 @@ inline constexpr int64_t kMaxTravelEntries = 125'000'000;
 ///   durations in [0, kMaxScenarioTime]; capacity >= 1; energies >= 0;
 ///   battery_capacity in [0, kMaxBatteryCapacity]; usage_threshold in (0, 1];
 ///   initial_level in [floor, battery_capacity]; charge_rate >= 0; a single load or
-///   unload within the usable battery (battery_capacity - floor); straight-line trips
-///   within kMaxScenarioTime. When a rover never charges (charge_rate = 0), each job's
+///   unload within the usable battery (battery_capacity - floor); turn_rate > 0 with a
+///   half turn (pi / turn_rate) within kMaxTravelTime and, without an explicit travel
+///   matrix, the longest straight-line trip plus that turn within kMaxTravelTime. When a rover never charges (charge_rate = 0), each job's
 ///   loads and unloads alone, (ops+1) * energy_per_load + (ops+1) * energy_per_unload,
 ///   must fit in what it can use (initial_level - floor); a job no rover can serve is
 ///   an error. (With charging, a rover can wait between two consumptions, so only a

@@ -73,6 +73,40 @@ TEST(ValidateScenarioTest, NonPositiveTurnRate) {
   EXPECT_EQ(Errors(scenario), "rovers[0] 'r1': turn_rate = 0: must be > 0 and finite");
 }
 
+TEST(ValidateScenarioTest, TurnRateTooSmallForAnyTrip) {
+  Scenario scenario = Base();
+  // A half turn of pi / 1e-9 = 3.1e9 time units: the world would turn for that long.
+  scenario.mutable_rovers(0)->set_turn_rate(1e-9);
+  EXPECT_EQ(Errors(scenario),
+            "rovers[0] 'r1': turn_rate = 1e-09 makes a half turn take 3141592654 time units, above the "
+            "limit of 1e9 per trip: raise turn_rate");
+  // pi / 1e-300 does not fit in a time at all (it overflowed travel times before).
+  scenario.mutable_rovers(0)->set_turn_rate(1e-300);
+  EXPECT_EQ(Errors(scenario),
+            "rovers[0] 'r1': turn_rate = 1e-300 makes a half turn take 3.141592653589793e+300 time units, "
+            "above the limit of 1e9 per trip: raise turn_rate");
+  // Just within the limit: pi / 3.2e-9 = 9.8e8.
+  scenario.mutable_rovers(0)->set_turn_rate(3.2e-9);
+  EXPECT_EQ(Errors(scenario), "ok");
+}
+
+TEST(ValidateScenarioTest, SpeedTooSmallForTheLongestTrip) {
+  Scenario scenario = Base();
+  // The longest trip, depot to b, is 5 m: 5 / 4e-9 = 1.25e9 time units.
+  scenario.mutable_rovers(0)->set_speed(4e-9);
+  EXPECT_EQ(Errors(scenario),
+            "rovers[0] 'r1': speed = 4e-09 makes the trip from 'depot' to 'b' (5 m) take more than 1e9 "
+            "time units, the limit per trip (turn included): raise speed");
+  // 5 / 6e-9 = 8.3e8 fits; with a half turn of pi / 2e-9 = 1.6e9 added it does not, but
+  // that turn is refused on its own first.
+  scenario.mutable_rovers(0)->set_speed(6e-9);
+  EXPECT_EQ(Errors(scenario), "ok");
+  scenario.mutable_rovers(0)->set_turn_rate(1.5e-8);  // half turn 2.1e8: 8.3e8 + 2.1e8 > 1e9
+  EXPECT_EQ(Errors(scenario),
+            "rovers[0] 'r1': speed = 6e-09 makes the trip from 'depot' to 'b' (5 m) take more than 1e9 "
+            "time units, the limit per trip (turn included): raise speed");
+}
+
 TEST(ValidateScenarioTest, UnnamedEntitiesArePathedByIndexAlone) {
   Scenario scenario = Base();
   scenario.mutable_rovers(0)->set_name("");
