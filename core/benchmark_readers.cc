@@ -131,8 +131,7 @@ template <typename Instance, typename Reader>
 StatusOr<Instance> ReadFile(const std::string& path, Reader read) {
   std::error_code error;
   if (std::filesystem::is_directory(path, error)) {
-    return Status::Error("cannot open '" + path +
-                         "': " + std::make_error_code(std::errc::is_a_directory).message());
+    return Status::Error("'" + path + "' is a directory, expected a file");
   }
   std::ifstream in(path);
   if (!in) {

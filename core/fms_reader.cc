@@ -95,6 +95,10 @@ constexpr int64_t kMaxTime = int64_t{1} << 40;
 }  // namespace
 
 StatusOr<RobotProblem> ReadBilgeUlusoy(const std::string& jobset_path, const std::string& layout_path) {
+  for (const std::string& path : {layout_path, jobset_path}) {
+    std::error_code error;
+    if (std::filesystem::is_directory(path, error)) return Status::Error("'" + path + "' is a directory, expected a file");
+  }
   std::ifstream layout(layout_path);
   if (!layout) return Status::Error(layout_path + ": cannot open the file");
   std::ifstream jobset(jobset_path);

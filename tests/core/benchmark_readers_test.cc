@@ -133,7 +133,7 @@ TEST(ReaderJobShopErrors, CannotOpen) {
 
 TEST(ReaderJobShopErrors, CannotOpenDirectory) {
   const std::string dir = fs::temp_directory_path().string();
-  EXPECT_EQ(ReadSetupJobShop(dir).status().message(), "cannot open '" + dir + "': Is a directory");
+  EXPECT_EQ(ReadSetupJobShop(dir).status().message(), "'" + dir + "' is a directory, expected a file");
 }
 
 TEST(ReaderJobShopErrors, ErrorsNameThePathGiven) {
