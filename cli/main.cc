@@ -1,7 +1,16 @@
 /// roverloop: one command with subcommands. See README.md for each with an example.
+///
+/// Exit codes (README): 0 ok, 1 bad input, 2 no valid schedule. A command-line error of
+/// any kind (an unknown flag, a missing argument, a value out of range, a bad choice)
+/// is bad input: exit 1 with CLI11's message and a hint to --help, never CLI11's own
+/// codes 104-114. `--help` exits 0.
+
+#include <iostream>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "cli/flag_checks.h"
 #include "cli/plan_command.h"
 #include "cli/run_command.h"
 #include "cli/solve_command.h"
@@ -12,10 +21,20 @@ int main(int argc, char** argv) {
   roverloop::cli::AddSolveCommands(app);
   roverloop::cli::AddPlanCommands(app);
   roverloop::cli::AddRunCommands(app);
+  roverloop::cli::CheckNumbersBeforeConversion(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    // A subcommand ran: its exit code, its messages already printed.
+    return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --help-all print the help and succeed.
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    const std::vector<CLI::App*> chosen = app.get_subcommands();
+    const std::string command = "roverloop" + (chosen.empty() ? "" : " " + chosen.front()->get_name());
+    std::cerr << command << ": " << e.what() << "\n"
+              << "Run '" << command << " --help' for the options.\n";
+    return 1;
   }
   return 0;
 }

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 
+#include "cli/flag_checks.h"
 #include "cli/gantt_svg.h"
 #include "cli/robot_report.h"
 #include "core/robot_model.h"
@@ -27,6 +29,10 @@ struct PlanFlags {
 };
 
 int RunPlan(const PlanFlags& flags) {
+  if (core::Status file = CheckNotADirectory(flags.path); !file.ok()) {
+    std::cerr << "roverloop plan: " << file.message() << "\n";
+    return 1;
+  }
   core::StatusOr<proto::Scenario> scenario = proto::LoadScenarioFile(flags.path);
   if (!scenario.ok()) {
     std::cerr << "roverloop plan: " << scenario.status().message() << "\n";
@@ -140,11 +146,12 @@ void AddPlanCommands(CLI::App& app) {
   auto flags = std::make_shared<PlanFlags>();
   CLI::App* plan = app.add_subcommand("plan", "Schedule a scenario's jobs for its rover(s)");
   plan->add_option("SCENARIO", flags->path, "Scenario file (protobuf text format)")->required();
-  plan->add_option("--seed", flags->seed, "Seed of the search (default: the scenario's seed)");
-  plan->add_option("--time-limit", flags->time_limit_s, "Wall-clock safety cap, seconds (0: none)")
-      ->check(CLI::NonNegativeNumber);
+  plan->add_option("--seed", flags->seed, "Seed of the search (default: the scenario's seed)")
+      ->check(UnsignedWholeNumber());
+  plan->add_option("--time-limit", flags->time_limit_s, "Wall-clock safety cap, seconds")
+      ->check(FiniteNumberIn(0.0, true, kMaxTimeLimitSeconds, "seconds"));
   plan->add_option("--max-fail", flags->max_fail, "Stop after this many IFLAT iterations without improvement")
-      ->check(CLI::PositiveNumber);
+      ->check(WholeNumberIn(1, std::numeric_limits<int64_t>::max()));
   plan->add_flag("--json", flags->json, "Print one JSON object: schedule, battery and the problem");
   plan->add_option("--gantt", flags->gantt, "Also write the schedule as an SVG Gantt chart to this file");
   plan->callback([flags] { throw CLI::RuntimeError(RunPlan(*flags)); });
@@ -159,7 +166,7 @@ void AddPlanCommands(CLI::App& app) {
   generate->add_option("--rovers", gen->options.rovers, "Number of rovers");
   generate->add_option("--min-operations", gen->options.min_operations, "Fewest operations per job");
   generate->add_option("--max-operations", gen->options.max_operations, "Most operations per job");
-  generate->add_option("--seed", gen->options.seed, "Seed of the instance");
+  generate->add_option("--seed", gen->options.seed, "Seed of the instance")->check(UnsignedWholeNumber());
   generate->add_option("--out", gen->out, "Write to this file instead of standard output");
   generate->callback([gen, generate] {
     gen->max_operations_given = generate->count("--max-operations") > 0;

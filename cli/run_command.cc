@@ -14,6 +14,7 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include "cli/flag_checks.h"
 #include "cli/gantt_svg.h"
 #include "cli/path_svg.h"
 #include "cli/robot_report.h"
@@ -31,6 +32,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Largest --step, time units: while a rover drives, the world advances one time unit
+// at a time whatever the step, so a huge step runs away (9223372036854775807 hung)
+// instead of speeding anything up.
+constexpr int64_t kMaxStep = 1'000'000;
+
 struct RunFlags {
   // `run` or `coordinator`, for messages.
   std::string command = "run";
@@ -41,6 +47,8 @@ struct RunFlags {
   std::string events;
   std::string out;
   int64_t step = 1;
+  // Simulated time at which the mission stops with a failure (0: the simulation's default).
+  int64_t max_time = 0;
   // Where the agents run: inproc, threads or processes (run); with `listen` set
   // (coordinator), wherever they connect from.
   std::string agents = "inproc";
@@ -272,6 +280,7 @@ int RunMission(const RunFlags& flags) {
   options.strategy = flags.strategy == "global" ? proto::RepairRecord::GLOBAL : proto::RepairRecord::LOCAL;
   options.iflat_after_repair = flags.iflat;
   options.step = flags.step;
+  options.max_time = flags.max_time;
   options.rejoin_wait_ms = static_cast<int64_t>(flags.rejoin_wait_s * 1000);
   std::optional<proto::EventScript> script;
   if (!flags.events.empty()) {
@@ -428,7 +437,12 @@ void AddMissionOptions(CLI::App* command, RunFlags& flags) {
   command->add_flag("--iflat", flags.iflat, "Run IFLAT within a work budget after each repair");
   command->add_option("--events", flags.events, "An EventScript file of events to inject");
   command->add_option("--out", flags.out, "Folder for trace.pb, report.json and the SVGs (default out/<scenario>)");
-  command->add_option("--step", flags.step, "Clock step, time units")->check(CLI::PositiveNumber);
+  command->add_option("--step", flags.step, "Clock step, time units (at most 1000000)")
+      ->check(WholeNumberIn(1, kMaxStep, "time units"));
+  command->add_option("--max-time", flags.max_time,
+                      "Stop the mission, as failed, at this simulated time, time units "
+                      "(default: ten times the planned makespan plus 1000)")
+      ->check(WholeNumberIn(1, proto::kMaxScenarioTime, "time units"));
   command->add_option("--token", flags.token, "A shared token the agents must present (TCP layouts)");
   command->add_option("--join-timeout", flags.join_timeout_s, "Seconds to wait for each rover's agent to join (TCP)")
       ->check(CLI::PositiveNumber);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -14,6 +15,7 @@
 #include <unistd.h>
 
 #include "cli/benchmark_problem.h"
+#include "cli/flag_checks.h"
 #include "core/fms_reader.h"
 #include "core/robot_model.h"
 #include "core/solver.h"
@@ -56,13 +58,13 @@ void AddSearchFlags(CLI::App& command, SolveFlags& flags) {
           "Ulusoy: JobsetNN.txt+LayoutK.txt)")
       ->required()
       ->check(CLI::IsMember({kFormatNames[0], kFormatNames[1], kFormatNames[2], kScenarioFormat, kFmsFormat}));
-  command.add_option("--seed", flags.seed, "Seed of the search (IFLAT's relaxations)");
-  command.add_option("--time-limit", flags.time_limit_s,
-                     "Wall-clock safety cap per instance, seconds (0: none)")
-      ->check(CLI::NonNegativeNumber);
+  command.add_option("--seed", flags.seed, "Seed of the search (IFLAT's relaxations)")
+      ->check(UnsignedWholeNumber());
+  command.add_option("--time-limit", flags.time_limit_s, "Wall-clock safety cap per instance, seconds")
+      ->check(FiniteNumberIn(0.0, true, kMaxTimeLimitSeconds, "seconds"));
   command.add_option("--max-fail", flags.max_fail,
                      "Stop after this many IFLAT iterations without improvement")
-      ->check(CLI::PositiveNumber);
+      ->check(WholeNumberIn(1, std::numeric_limits<int64_t>::max()));
 }
 
 core::SolverOptions MakeOptions(const SolveFlags& flags) {
@@ -115,17 +117,22 @@ core::StatusOr<BenchmarkProblem> LoadInstance(const std::string& path, const Sol
                                               core::Time* robot_lower_bound) {
   *robot_lower_bound = 0;
   if (flags.format_name == kScenarioFormat) {
+    if (core::Status file = CheckNotADirectory(path); !file.ok()) return file;
     core::StatusOr<proto::Scenario> scenario = proto::LoadScenarioFile(path);
     if (!scenario.ok()) return scenario.status();
     return CompileRobotInstance(proto::MakeRobotProblem(*scenario), path, robot_lower_bound);
   }
   if (flags.format_name == kFmsFormat) {
-    if (path.find('+') == std::string::npos) {
+    const size_t plus = path.rfind('+');
+    if (plus == std::string::npos || plus == 0 || plus + 1 == path.size()) {
       return core::Status::Error("'" + path +
                                  "': an fms instance is a job set and a layout joined by '+', e.g. "
                                  "dir/Jobset01.txt+Layout1.txt");
     }
     const auto [jobset, layout] = SplitFmsPair(path);
+    for (const fs::path& part : {jobset, layout}) {
+      if (core::Status file = CheckNotADirectory(part.string()); !file.ok()) return file;
+    }
     return CompileRobotInstance(core::ReadBilgeUlusoy(jobset.string(), layout.string()), path,
                                 robot_lower_bound);
   }
@@ -314,10 +321,24 @@ std::optional<double> Gap(const BenchRow& row) {
          static_cast<double>(*row.known->upper);
 }
 
+// Closes the table's CSV file and says where it is; false, after saying so on stderr,
+// when it could not be written (the table on stdout holds the same rows).
+bool FinishCsv(std::ofstream& csv, const std::string& csv_path) {
+  csv.close();
+  if (!csv) {
+    std::fflush(stdout);
+    std::cerr << "roverloop bench: could not write '" << csv_path
+              << "': check that its folder exists and is writable, or give another --csv\n";
+    return false;
+  }
+  std::printf("csv: %s\n", csv_path.c_str());
+  return true;
+}
+
 // The robot formats' table: per instance the lower bound, one ESTA pass and the
 // result at the time limit, both as ratios to the bound; then the mean ratios and the
 // counts. Returns the command's exit code (2 when a schedule is invalid or a file
-// unreadable).
+// unreadable, 1 when the CSV file could not be written).
 int PrintLowerBoundTable(const std::vector<BenchRow>& rows, const std::string& csv_path) {
   auto ratio = [](std::optional<int64_t> value, core::Time bound) -> std::optional<double> {
     if (!value || bound <= 0) return std::nullopt;
@@ -381,7 +402,7 @@ int PrintLowerBoundTable(const std::vector<BenchRow>& rows, const std::string& c
                 "at the lower bound: %d\n",
                 esta_sum / ratios, ours_sum / ratios, worst, ratios, improved, at_bound);
   }
-  std::printf("csv: %s\n", csv_path.c_str());
+  if (!FinishCsv(csv, csv_path)) return 1;
   return valid == found && errors == 0 ? 0 : 2;
 }
 
@@ -533,7 +554,7 @@ int RunBench(const SolveFlags& flags) {
       std::printf("known infeasible: %d, reported valid: %d\n", infeasible, infeasible_reported_valid);
     }
   }
-  std::printf("csv: %s\n", csv_path.c_str());
+  if (!FinishCsv(csv, csv_path)) return 1;
   return valid == found && errors == 0 && infeasible_reported_valid == 0 ? 0 : 2;
 }
 

@@ -1,0 +1,294 @@
+// Golden tests of the `roverloop` command line: each runs the built binary and pins
+// its exit code (README: 0 ok, 1 bad input, 2 no valid schedule), the main line of its
+// error, and the JSON fields README documents for `solve --json` and `plan --json`.
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string ReadAll(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A fresh folder for one test's files.
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("roverloop_cli_test_" + std::to_string(getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// Runs `roverloop args...`, stdout and stderr to files (no pipe to fill), and waits.
+Outcome RunRoverloop(const std::vector<std::string>& args) {
+  static int runs = 0;
+  const fs::path dir = TempDir("run" + std::to_string(++runs));
+  const std::string out_path = (dir / "stdout").string(), err_path = (dir / "stderr").string();
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> argv_text = {ROVERLOOP_EXE};
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_text) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  Outcome outcome;
+  pid_t pid = 0;
+  if (posix_spawn(&pid, ROVERLOOP_EXE, &actions, nullptr, argv.data(), environ) != 0) {
+    ADD_FAILURE() << "cannot start " << ROVERLOOP_EXE;
+    posix_spawn_file_actions_destroy(&actions);
+    return outcome;
+  }
+  posix_spawn_file_actions_destroy(&actions);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  outcome.out = ReadAll(out_path);
+  outcome.err = ReadAll(err_path);
+  return outcome;
+}
+
+std::string FirstLine(const std::string& text) { return text.substr(0, text.find('\n')); }
+
+const std::string kScenario = std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single.textproto";
+
+// A 2 x 2 job shop with a known optimum: machine 0 carries 3 + 4, so 7 is the lower
+// bound, reached by job 0 then job 1 on machine 0 and job 1 then job 0 on machine 1.
+std::string TinyJobShop() {
+  const fs::path path = TempDir("jsp") / "tiny2x2";
+  std::ofstream(path) << "2 2\n0 3 1 2\n1 2 0 4\n";
+  return path.string();
+}
+
+// No run of 40 digits: a range error states its limit, not the largest double.
+void ExpectNoHugeNumber(const std::string& text) {
+  EXPECT_FALSE(std::regex_search(text, std::regex("[0-9]{40}"))) << text;
+}
+
+// --- exit codes of the parser's errors -------------------------------------------
+
+TEST(CliExitCodes, HelpExitsZero) {
+  const Outcome top = RunRoverloop({"--help"});
+  EXPECT_EQ(top.exit_code, 0);
+  EXPECT_NE(top.out.find("solve"), std::string::npos);
+  const Outcome solve = RunRoverloop({"solve", "--help"});
+  EXPECT_EQ(solve.exit_code, 0);
+  EXPECT_NE(solve.out.find("--time-limit"), std::string::npos);
+}
+
+TEST(CliExitCodes, NoSubcommand) {
+  const Outcome o = RunRoverloop({});
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_EQ(o.err, "roverloop: A subcommand is required\nRun 'roverloop --help' for the options.\n");
+}
+
+TEST(CliExitCodes, UnknownFlag) {
+  const Outcome o = RunRoverloop({"plan", kScenario, "--bogus"});
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_EQ(o.err,
+            "roverloop plan: The following argument was not expected: --bogus\n"
+            "Run 'roverloop plan --help' for the options.\n");
+}
+
+TEST(CliExitCodes, MissingArgument) {
+  const Outcome file = RunRoverloop({"solve", "--format", "jsp"});
+  EXPECT_EQ(file.exit_code, 1);
+  EXPECT_EQ(FirstLine(file.err), "roverloop solve: FILE is required");
+  const Outcome format = RunRoverloop({"solve", "x"});
+  EXPECT_EQ(format.exit_code, 1);
+  EXPECT_EQ(FirstLine(format.err), "roverloop solve: --format is required");
+  const Outcome value = RunRoverloop({"run", kScenario, "--step"});
+  EXPECT_EQ(value.exit_code, 1);
+  EXPECT_EQ(FirstLine(value.err), "roverloop run: --step: 1 required INT:[1, 1000000] missing");
+}
+
+TEST(CliExitCodes, BadChoice) {
+  const Outcome o = RunRoverloop({"solve", "x", "--format", "xml"});
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_EQ(FirstLine(o.err), "roverloop solve: --format: xml not in {jsp,rcpsp-max,sdst,scenario,fms}");
+  const Outcome strategy = RunRoverloop({"run", kScenario, "--strategy", "best"});
+  EXPECT_EQ(strategy.exit_code, 1);
+  EXPECT_EQ(FirstLine(strategy.err), "roverloop run: --strategy: best not in {local,global}");
+}
+
+TEST(CliExitCodes, OutOfRangeStatesTheLimit) {
+  const Outcome fail = RunRoverloop({"plan", kScenario, "--max-fail", "0"});
+  EXPECT_EQ(fail.exit_code, 1);
+  EXPECT_EQ(FirstLine(fail.err), "roverloop plan: --max-fail: '0': must be a whole number >= 1");
+  // A flag still checked by CLI11's PositiveNumber in its file: ours replaces it.
+  const Outcome timeout = RunRoverloop({"run", kScenario, "--reply-timeout", "-1"});
+  EXPECT_EQ(timeout.exit_code, 1);
+  EXPECT_EQ(FirstLine(timeout.err), "roverloop run: --reply-timeout: '-1': must be a finite number in (0, 1e+15]");
+  ExpectNoHugeNumber(timeout.err);
+  const Outcome huge = RunRoverloop({"plan", kScenario, "--max-fail", "99999999999999999999"});
+  EXPECT_EQ(huge.exit_code, 1);
+  ExpectNoHugeNumber(huge.err);
+}
+
+// --- flag values -----------------------------------------------------------------
+
+TEST(CliFlagValues, TimeLimitMustBeFiniteAndPositive) {
+  for (const std::string value : {"nan", "inf", "-inf", "0", "-1", "1e7", "ten"}) {
+    for (const std::string command : {"solve", "plan"}) {
+      std::vector<std::string> args = {command, kScenario, "--time-limit", value};
+      if (command == "solve") args.insert(args.end(), {"--format", "scenario"});
+      const Outcome o = RunRoverloop(args);
+      EXPECT_EQ(o.exit_code, 1) << command << " " << value;
+      EXPECT_EQ(FirstLine(o.err), "roverloop " + command + ": --time-limit: '" + value +
+                                      "': must be a finite number in (0, 1e+06] (seconds)");
+    }
+  }
+}
+
+TEST(CliFlagValues, SeedIsNotWrapped) {
+  for (const std::string value : {"-1", "18446744073709551616", "1.5", "0x10"}) {
+    const Outcome plan = RunRoverloop({"plan", kScenario, "--seed", value});
+    EXPECT_EQ(plan.exit_code, 1) << value;
+    EXPECT_EQ(FirstLine(plan.err),
+              "roverloop plan: --seed: '" + value + "': must be a whole number in [0, 18446744073709551615]");
+  }
+  // run's --seed is checked by the command-wide rule of main.cc.
+  const Outcome run = RunRoverloop({"run", kScenario, "--seed", "-1"});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(FirstLine(run.err), "roverloop run: --seed: '-1': must be a whole number in [0, 18446744073709551615]");
+  const Outcome generate = RunRoverloop({"generate", "--seed", "-1"});
+  EXPECT_EQ(generate.exit_code, 1);
+}
+
+TEST(CliFlagValues, BenchCsvThatCannotBeWritten) {
+  const fs::path dir = TempDir("bench");
+  std::ofstream(dir / "tiny") << "2 2\n0 3 1 2\n1 2 0 4\n";
+  const std::string csv = (dir / "no-such-folder" / "out.csv").string();
+  const Outcome o = RunRoverloop({"bench", dir.string(), "--format", "jsp", "--time-limit", "1", "--csv", csv});
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.out.find("tiny"), std::string::npos) << "the table is still printed: " << o.out;
+  EXPECT_EQ(o.out.find("csv: "), std::string::npos) << o.out;
+  EXPECT_NE(o.err.find("roverloop bench: could not write '" + csv + "'"), std::string::npos) << o.err;
+}
+
+// --- unbounded simulated work --------------------------------------------------
+
+TEST(CliRunLimits, StepIsCapped) {
+  const Outcome huge = RunRoverloop({"run", kScenario, "--step", "9223372036854775807"});
+  EXPECT_EQ(huge.exit_code, 1);
+  EXPECT_EQ(FirstLine(huge.err),
+            "roverloop run: --step: '9223372036854775807': must be a whole number in [1, 1000000] (time units)");
+  EXPECT_EQ(RunRoverloop({"run", kScenario, "--step", "0"}).exit_code, 1);
+}
+
+TEST(CliRunLimits, MaxTime) {
+  const Outcome zero = RunRoverloop({"run", kScenario, "--max-time", "0"});
+  EXPECT_EQ(zero.exit_code, 1);
+  EXPECT_EQ(FirstLine(zero.err),
+            "roverloop run: --max-time: '0': must be a whole number in [1, 1000000000000] (time units)");
+  // lab-single takes 9738 time units: stopped at 100, the mission is not completed.
+  const fs::path out = TempDir("max_time");
+  const Outcome short_run = RunRoverloop({"run", kScenario, "--max-time", "100", "--out", out.string()});
+  EXPECT_EQ(short_run.exit_code, 2);
+  EXPECT_EQ(FirstLine(short_run.out), "lab-single: NOT completed 0/6 jobs (local repair, seed 1)");
+  EXPECT_NE(short_run.out.find("failure: the mission did not finish by t=100"), std::string::npos) << short_run.out;
+}
+
+// --- files ---------------------------------------------------------------------
+
+TEST(CliFiles, DirectoryWhereAFileIsExpected) {
+  const std::string dir = TempDir("a_dir").string();
+  const Outcome plan = RunRoverloop({"plan", dir});
+  EXPECT_EQ(plan.exit_code, 1);
+  EXPECT_EQ(plan.err, "roverloop plan: '" + dir + "' is a directory, expected a file\n");
+  const Outcome scenario = RunRoverloop({"solve", dir, "--format", "scenario"});
+  EXPECT_EQ(scenario.exit_code, 1);
+  EXPECT_EQ(scenario.err, "roverloop solve: '" + dir + "' is a directory, expected a file\n");
+  const Outcome jsp = RunRoverloop({"solve", dir, "--format", "jsp"});
+  EXPECT_EQ(jsp.exit_code, 1);
+  EXPECT_EQ(jsp.err, "roverloop solve: '" + dir + "' is a directory, expected a file\n");
+  const Outcome fms = RunRoverloop({"solve", dir + "+" + dir, "--format", "fms"});
+  EXPECT_EQ(fms.exit_code, 1);
+  EXPECT_EQ(fms.err, "roverloop solve: '" + dir + "' is a directory, expected a file\n");
+  const Outcome plus = RunRoverloop({"solve", "+", "--format", "fms"});
+  EXPECT_EQ(plus.exit_code, 1);
+  EXPECT_EQ(FirstLine(plus.err),
+            "roverloop solve: '+': an fms instance is a job set and a layout joined by '+', e.g. "
+            "dir/Jobset01.txt+Layout1.txt");
+}
+
+TEST(CliFiles, MissingFile) {
+  const Outcome o = RunRoverloop({"plan", "/nonexistent/x.textproto"});
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_EQ(o.err, "roverloop plan: /nonexistent/x.textproto: cannot open the file for reading\n");
+}
+
+// --- JSON output -----------------------------------------------------------------
+
+TEST(CliJson, SolveJobShop) {
+  const Outcome o = RunRoverloop({"solve", TinyJobShop(), "--format", "jsp", "--json", "--time-limit", "5"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j.at("instance"), "tiny2x2");
+  EXPECT_EQ(j.at("format"), "jsp");
+  EXPECT_EQ(j.at("makespan"), 7);
+  EXPECT_EQ(j.at("valid"), true);
+  EXPECT_EQ(j.at("starts"), nlohmann::json::parse("[[0, 3], [0, 3]]"));
+  EXPECT_EQ(j.at("lower_bound"), 7);
+  EXPECT_TRUE(j.at("first_makespan").is_number_integer());
+  EXPECT_TRUE(j.at("iterations").is_number_integer());
+  EXPECT_TRUE(j.at("seconds_to_best").is_number());
+  EXPECT_TRUE(j.at("stopped").is_string());
+  EXPECT_FALSE(j.contains("violations"));
+}
+
+TEST(CliJson, PlanScenario) {
+  const Outcome o = RunRoverloop({"plan", kScenario, "--json", "--max-fail", "50", "--time-limit", "5"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_TRUE(j.at("makespan").is_number_integer());
+  EXPECT_EQ(j.at("valid"), true);
+  ASSERT_TRUE(j.at("activities").is_array());
+  // 6 jobs: each has a load and an unload per leg and its processes.
+  EXPECT_GE(j.at("activities").size(), 18u);
+  for (const nlohmann::json& a : j.at("activities")) {
+    for (const char* field : {"job", "kind", "location", "facility", "rover", "start", "end"}) {
+      EXPECT_TRUE(a.contains(field)) << field << " in " << a.dump();
+    }
+    const std::string kind = a.at("kind");
+    EXPECT_TRUE(kind == "load" || kind == "unload" || kind == "process") << kind;
+    EXPECT_LE(a.at("start").get<int64_t>(), a.at("end").get<int64_t>());
+    EXPECT_LE(a.at("end").get<int64_t>(), j.at("makespan").get<int64_t>());
+  }
+  ASSERT_TRUE(j.at("battery").is_array());
+  ASSERT_EQ(j.at("battery").size(), 1u);
+  EXPECT_TRUE(j.at("problem").is_object());
+  EXPECT_TRUE(j.at("problem").contains("sites"));
+  EXPECT_TRUE(j.at("problem").contains("jobs"));
+}
+
+}  // namespace
