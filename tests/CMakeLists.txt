@@ -1,10 +1,12 @@
-# One GoogleTest executable per library, tests/<folder>/*_test.cc; tests/layout checks the
-# folder boundaries of DESIGN.md.
+# One GoogleTest executable per library, tests/<folder>/*_test.cc; tests/cli runs the
+# roverloop command (golden exit codes, messages and JSON); tests/layout checks the folder
+# boundaries of DESIGN.md.
 add_subdirectory(core)
 add_subdirectory(proto)
 add_subdirectory(agents)
 add_subdirectory(world)
 add_subdirectory(coordinator)
+add_subdirectory(cli)
 add_subdirectory(layout)
 
 # Parameterised suites print their parameters by name (a PrintTo per parameter struct): no
