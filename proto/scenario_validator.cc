@@ -78,6 +78,27 @@ struct Where {
 };
 
 // The names of one kind of entity, their first index, and how to list them.
+// True when `text` is well-formed UTF-8 (protobuf strings must be: a name that is not
+// cannot cross a link or go into JSON).
+bool IsValidUtf8(std::string_view text) {
+  size_t i = 0;
+  while (i < text.size()) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    const size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    if (length == 0 || i + length > text.size()) return false;
+    uint32_t code = length == 1 ? c : c & (0x7f >> length);
+    for (size_t k = 1; k < length; ++k) {
+      const unsigned char next = static_cast<unsigned char>(text[i + k]);
+      if ((next >> 6) != 0x2) return false;
+      code = (code << 6) | (next & 0x3f);
+    }
+    const bool overlong = (length == 2 && code < 0x80) || (length == 3 && code < 0x800) || (length == 4 && code < 0x10000);
+    if (overlong || code > 0x10ffff || (code >= 0xd800 && code <= 0xdfff)) return false;
+    i += length;
+  }
+  return true;
+}
+
 class NameTable {
  public:
   NameTable(std::string_view singular, std::string_view plural)
@@ -88,6 +109,10 @@ class NameTable {
     const std::string path = std::string(list) + "[" + Num(index) + "].name";
     if (name.empty()) {
       errors.Add(path + " is empty: every " + singular_ + " needs a unique name");
+      return;
+    }
+    if (!IsValidUtf8(name)) {
+      errors.Add(path + " is not valid UTF-8: names are text; write the name in UTF-8");
       return;
     }
     const auto [it, inserted] = index_.emplace(name, index);

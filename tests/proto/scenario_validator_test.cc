@@ -61,6 +61,22 @@ std::string Errors(const Scenario& scenario) {
 
 TEST(ValidateScenarioTest, BaseIsValid) { EXPECT_EQ(Errors(Base()), "ok"); }
 
+// A name that is not UTF-8 would make every message that carries it unserialisable (a
+// link, the trace, report.json): it is refused up front. Overlong forms and surrogates
+// are not UTF-8 either; accented names are.
+TEST(ValidateScenarioTest, NamesMustBeUtf8) {
+  for (const char* bad : {"r\xff" "1", "r\xc0\xaf", "r\xed\xa0\x80", "r\xe2\x82"}) {
+    Scenario scenario = Base();
+    scenario.mutable_rovers(0)->set_name(bad);
+    EXPECT_NE(Errors(scenario).find("rovers[0].name is not valid UTF-8: names are text; write the name in UTF-8"),
+              std::string::npos)
+        << Errors(scenario);
+  }
+  Scenario scenario = Base();
+  scenario.mutable_rovers(0)->set_name("r\xc3\xa9\xe2\x82\xac\xf0\x9f\x9a\x80");  // "ré€🚀"
+  EXPECT_EQ(Errors(scenario), "ok");
+}
+
 TEST(ValidateScenarioTest, NonPositiveSpeed) {
   Scenario scenario = Base();
   scenario.mutable_rovers(0)->set_speed(-1);
