@@ -151,8 +151,9 @@ struct AgentSlot {
   std::unique_ptr<AgentLink> link;
   bool lost = false;
   bool done = false;
-  // The rover's jobs (scenario indices).
+  // The rover's jobs (scenario indices) and their names, kept together by SetJobs.
   std::vector<int> jobs;
+  std::set<std::string> job_names;
   // The last observation sent, to tell news from time passing.
   std::optional<proto::Observation> last_sent;
   // When the agent asked to be observed even without news (world::kNever: never).
@@ -161,6 +162,12 @@ struct AgentSlot {
   proto::Envelope::BodyCase request = proto::Envelope::BODY_NOT_SET;
   std::string lost_reason;
   core::Time lost_at = 0;
+
+  void SetJobs(std::vector<int> indices, const core::RobotProblem& problem) {
+    jobs = std::move(indices);
+    job_names.clear();
+    for (int j : jobs) job_names.insert(problem.jobs[static_cast<size_t>(j)].name);
+  }
 };
 
 }  // namespace
@@ -247,14 +254,15 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     return rover;
   };
   std::vector<proto::Observation> state(rovers);
-  auto undelivered = [&](const AgentSlot& slot) {
-    const std::vector<world::ItemStatus> items = world_->items();
+  // The slot's jobs whose items are not delivered, by `items` (world_->items()).
+  auto undelivered_of = [&](const AgentSlot& slot, const std::vector<world::ItemStatus>& items) {
     std::vector<int> left;
     for (int j : slot.jobs) {
       if (!items[static_cast<size_t>(j)].delivered) left.push_back(j);
     }
     return left;
   };
+  auto undelivered = [&](const AgentSlot& slot) { return undelivered_of(slot, world_->items()); };
   // A plan from the current state (mission_resume.h) for rover r's undelivered jobs.
   auto make_resume = [&](size_t r) {
     proto::Envelope request;
@@ -332,33 +340,36 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     event->set_time(now);
     event->set_rover(names[r]);
     event->set_reason(reason);
-    std::vector<int> kept;
-    for (int j : undelivered(slot)) {
-      if (holder(j) == names[r]) {
-        kept.push_back(j);
-        continue;
-      }
+    const std::vector<world::ItemStatus> items = world_->items();
+    std::vector<int> given;
+    for (int j : undelivered_of(slot, items)) {
+      if (holder(j) == names[r]) continue;
       size_t target = rovers;
       size_t fewest = 0;
       for (size_t q = 0; q < rovers; ++q) {
         if (slots[q].lost || !slots[q].link) continue;
-        const size_t left = undelivered(slots[q]).size();
+        const size_t left = undelivered_of(slots[q], items).size();
         if (target == rovers || left < fewest) {
           target = q;
           fewest = left;
         }
       }
-      if (target == rovers) {
-        kept.push_back(j);
-        continue;
-      }
-      slots[target].jobs.push_back(j);
+      if (target == rovers) continue;
+      given.push_back(j);
+      std::vector<int> grown = slots[target].jobs;
+      grown.push_back(j);
+      slots[target].SetJobs(std::move(grown), problem_);
       if (std::find(replan.begin(), replan.end(), target) == replan.end()) replan.push_back(target);
       proto::JobTransfer* transfer = event->add_transfers();
       transfer->set_job(problem_.jobs[static_cast<size_t>(j)].name);
       transfer->set_to_rover(names[target]);
     }
-    slot.jobs = kept;
+    // The lost rover keeps what it holds and what it delivered (for the report).
+    std::vector<int> kept;
+    for (int j : slot.jobs) {
+      if (std::find(given.begin(), given.end(), j) == given.end()) kept.push_back(j);
+    }
+    slot.SetJobs(std::move(kept), problem_);
     return emit(record);
   };
   // Rover r's agent joined again with `link`: it gets the current state and replans.
@@ -462,7 +473,9 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
 
   if (!emit(MakeHeader(scenario_, options_))) return finish();
   // Jobs are dealt round-robin (the next issue's auction refines this).
-  for (size_t j = 0; j < problem_.jobs.size(); ++j) slots[j % rovers].jobs.push_back(static_cast<int>(j));
+  std::vector<std::vector<int>> dealt(rovers);
+  for (size_t j = 0; j < problem_.jobs.size(); ++j) dealt[j % rovers].push_back(static_cast<int>(j));
+  for (size_t r = 0; r < rovers; ++r) slots[r].SetJobs(std::move(dealt[r]), problem_);
   for (size_t r = 0; r < rovers; ++r) {
     core::StatusOr<std::unique_ptr<AgentLink>> link =
         agents.Connect(static_cast<int>(r), MakeWelcome(scenario_, options_, static_cast<int>(r)));
@@ -534,9 +547,7 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
       }
       AgentSlot& slot = slots[r];
       if (slot.lost || slot.done) continue;
-      std::set<std::string> jobs;
-      for (int j : slot.jobs) jobs.insert(problem_.jobs[static_cast<size_t>(j)].name);
-      KeepWhatConcerns(observation, jobs);
+      KeepWhatConcerns(observation, slot.job_names);
       const bool due = slot.wake <= now;
       if (!due && !HasNews(observation, slot.last_sent ? &*slot.last_sent : nullptr)) continue;
       proto::TraceRecord seen;

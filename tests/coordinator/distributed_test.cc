@@ -13,19 +13,11 @@
 #include "coordinator/link_server.h"
 #include "coordinator/simulation.h"
 #include "proto/scenario_generator.h"
+#include "tests/coordinator/test_scenarios.h"
 #include "proto/scenario_loader.h"
 
 namespace roverloop::coordinator {
 namespace {
-
-proto::Scenario ThreeRovers() {
-  proto::GeneratorOptions options;
-  options.rovers = 3;
-  options.jobs = 9;
-  options.facilities = 4;
-  options.seed = 5;
-  return proto::MakeGeneratedScenario(options);
-}
 
 // A coordinator and one agent process per rover of `scenario`.
 struct Distributed {

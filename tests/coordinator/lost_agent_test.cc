@@ -13,6 +13,7 @@
 #include "coordinator/in_process_agents.h"
 #include "coordinator/simulation.h"
 #include "proto/scenario_generator.h"
+#include "tests/coordinator/test_scenarios.h"
 
 namespace roverloop::coordinator {
 namespace {
@@ -64,15 +65,6 @@ class FlakyAgents : public AgentConnector {
   int polls_ = 0;
   bool failed_once_ = false;
 };
-
-proto::Scenario ThreeRovers() {
-  proto::GeneratorOptions options;
-  options.rovers = 3;
-  options.jobs = 9;
-  options.facilities = 4;
-  options.seed = 5;
-  return proto::MakeGeneratedScenario(options);
-}
 
 struct TracedRun {
   RunResult result;

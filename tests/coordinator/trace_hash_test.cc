@@ -8,6 +8,7 @@
 #include "coordinator/in_process_agents.h"
 #include "coordinator/simulation.h"
 #include "proto/scenario_generator.h"
+#include "tests/coordinator/test_scenarios.h"
 #include "proto/scenario_loader.h"
 
 namespace roverloop::coordinator {
@@ -44,15 +45,6 @@ TEST(TraceHash, LabSingleWithItsEventsFile) {
 }
 
 TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "b82089c53455431f"); }
-
-proto::Scenario ThreeRovers() {
-  proto::GeneratorOptions options;
-  options.rovers = 3;
-  options.jobs = 9;
-  options.facilities = 4;
-  options.seed = 5;
-  return proto::MakeGeneratedScenario(options);
-}
 
 TEST(TraceHash, ThreeRoverGenerated) { EXPECT_EQ(HashOf(ThreeRovers()), "268a11146d1e60cd"); }
 
