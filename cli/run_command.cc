@@ -29,6 +29,7 @@
 #include "coordinator/link_server.h"
 #include "coordinator/simulation.h"
 #include "coordinator/trace.h"
+#include "core/fleet_bound.h"
 #include "proto/event_validator.h"
 #include "proto/scenario_loader.h"
 
@@ -184,6 +185,8 @@ nlohmann::ordered_json MakeReport(const coordinator::Simulation& sim, const coor
   report["failure"] = result.failure;
   report["makespan_planned"] = result.planned_makespan;
   report["makespan_actual"] = result.actual_makespan;
+  // The fleet lower bound (whatever the assignment), for scripts/fleet-scaling's ratios.
+  report["lower_bound"] = core::CalcFleetLowerBound(sim.problem()).makespan;
   nlohmann::ordered_json repairs = nlohmann::ordered_json::array();
   double latency_sum = 0.0, latency_worst = 0.0;
   int latency_count = 0;

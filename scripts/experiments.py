@@ -1,0 +1,150 @@
+"""What the experiment scripts share (scripts/fleet-scaling, scripts/fault-campaign,
+scripts/fleet-bench): running roverloop, a text table, CSV, and SVG line plots written
+with the standard library only."""
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def roverloop_path(script, given=None):
+    """The roverloop binary to run: `given`, else build/cli/roverloop; exits when it is not built."""
+    path = given or os.path.join(ROOT, "build/cli/roverloop")
+    if not os.access(path, os.X_OK):
+        sys.exit(f"{script}: {path} is not an executable roverloop: build it (scripts/test), or give its path")
+    return path
+
+
+def generate(roverloop, path, rovers, jobs, facilities, seed, family=None, battery="loose"):
+    """Writes a generated scenario (`roverloop generate`) to `path`."""
+    cmd = [roverloop, "generate", "--rovers", str(rovers), "--jobs", str(jobs), "--facilities", str(facilities),
+           "--battery", battery, "--seed", str(seed), "--out", path]
+    if family:
+        cmd += ["--family", family]
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode != 0:
+        sys.exit(f"{' '.join(cmd)} exited {done.returncode}:\n{done.stderr}")
+
+
+def start_run(roverloop, scenario, out, *flags):
+    """Starts `roverloop run` in the background (its output to out/stdout.txt, out/stderr.txt)."""
+    os.makedirs(out, exist_ok=True)
+    cmd = [roverloop, "run", scenario, "--out", out, *flags]
+    stdout = open(os.path.join(out, "stdout.txt"), "w")
+    stderr = open(os.path.join(out, "stderr.txt"), "w")
+    process = subprocess.Popen(cmd, stdout=stdout, stderr=stderr)
+    stdout.close()
+    stderr.close()
+    process.cmd = cmd
+    return process
+
+
+def finish_run(process, out):
+    """Waits for a run started by start_run; its report.json, or None when it stopped without
+    one (the wall-clock cap). Exits on any other failure (bad input, a crash)."""
+    code = process.wait()
+    report = os.path.join(out, "report.json")
+    if code in (0, 2) and os.path.exists(report):
+        with open(report) as f:
+            return json.load(f)
+    if code == 2:
+        return None
+    with open(os.path.join(out, "stderr.txt")) as f:
+        sys.exit(f"{' '.join(process.cmd)} exited {code}:\n{f.read()}")
+
+
+def run(roverloop, scenario, out, *flags):
+    """Runs `roverloop run` to its end; its report (see finish_run)."""
+    if os.path.exists(os.path.join(out, "report.json")):
+        os.remove(os.path.join(out, "report.json"))
+    return finish_run(start_run(roverloop, scenario, out, *flags), out)
+
+
+def print_table(columns, rows):
+    """Prints `rows` (lists of values) under `columns`, right-aligned; floats with 3 significant
+    decimals at most, None as '-'."""
+    def text(v):
+        if v is None:
+            return "-"
+        if isinstance(v, float):
+            return f"{v:.3f}" if abs(v) < 100 else f"{v:.1f}"
+        return str(v)
+    cells = [[text(v) for v in row] for row in rows]
+    widths = [max([len(c)] + [len(r[i]) for r in cells]) for i, c in enumerate(columns)]
+    print("  ".join(c.rjust(w) for c, w in zip(columns, widths)))
+    for r in cells:
+        print("  ".join(v.rjust(w) for v, w in zip(r, widths)))
+
+
+def write_csv(path, columns, rows):
+    """Writes `rows` under the header `columns`; None becomes an empty cell."""
+    with open(path, "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(columns)
+        for row in rows:
+            out.writerow("" if v is None else (f"{v:.6g}" if isinstance(v, float) else v) for v in row)
+
+
+COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"]
+
+
+def _panel(x, y, w, h, title, xs, series, log_x, log_y, x_label):
+    """The SVG elements of one line plot in the box (x, y, w, h): `series` [(name, ys)], each ys
+    aligned with `xs`, None for a missing point."""
+    m_left, m_right, m_top, m_bottom = 56, 110, 28, 36
+    fx = (lambda v: math.log2(v)) if log_x else float
+    fy = (lambda v: math.log10(v)) if log_y else float
+    points = [v for _, ys in series for v in ys if v is not None and (not log_y or v > 0)]
+    x0, x1 = min(fx(v) for v in xs), max(fx(v) for v in xs)
+    if points:
+        y0, y1 = min(fy(v) for v in points), max(fy(v) for v in points)
+    else:
+        y0, y1 = 0.0, 1.0
+    if not log_y:
+        y0 = min(0.0, y0)
+    pad = (y1 - y0) * 0.05 or 0.5
+    y1 += pad
+    if log_y:
+        y0 -= pad
+    px = lambda v: x + m_left + (fx(v) - x0) / ((x1 - x0) or 1) * (w - m_left - m_right)
+    py = lambda v: y + h - m_bottom - (fy(v) - y0) / ((y1 - y0) or 1) * (h - m_top - m_bottom)
+    out = [f'<text x="{x + m_left}" y="{y + 18}" font-size="13">{title}</text>',
+           f'<line x1="{x + m_left}" y1="{y + h - m_bottom}" x2="{x + w - m_right}" y2="{y + h - m_bottom}" stroke="black"/>',
+           f'<line x1="{x + m_left}" y1="{y + m_top}" x2="{x + m_left}" y2="{y + h - m_bottom}" stroke="black"/>',
+           f'<text x="{x + (w - m_right + m_left) / 2:.1f}" y="{y + h - 6}" text-anchor="middle">{x_label}</text>']
+    for v in xs:
+        out.append(f'<text x="{px(v):.1f}" y="{y + h - m_bottom + 14}" text-anchor="middle">{v}</text>')
+    for k in range(5):
+        t = y0 + (y1 - y0) * k / 4
+        value = 10 ** t if log_y else t
+        ty = y + h - m_bottom - k / 4 * (h - m_top - m_bottom)
+        out.append(f'<text x="{x + m_left - 4}" y="{ty + 4:.1f}" text-anchor="end">{value:.3g}</text>')
+        out.append(f'<line x1="{x + m_left}" y1="{ty:.1f}" x2="{x + w - m_right}" y2="{ty:.1f}" stroke="#ddd"/>')
+    for i, (name, ys) in enumerate(series):
+        c = COLOURS[i % len(COLOURS)]
+        pts = [(px(a), py(b)) for a, b in zip(xs, ys) if b is not None and (not log_y or b > 0)]
+        if pts:
+            out.append(f'<polyline fill="none" stroke="{c}" stroke-width="1.5" points="'
+                       + " ".join(f"{a:.1f},{b:.1f}" for a, b in pts) + '"/>')
+            out += [f'<circle cx="{a:.1f}" cy="{b:.1f}" r="2.5" fill="{c}"/>' for a, b in pts]
+        out.append(f'<text x="{x + w - m_right + 8}" y="{y + m_top + 8 + 14 * i}" fill="{c}">{name}</text>')
+    return out
+
+
+def write_svg(path, panels, columns=1, width=640, height=340):
+    """Writes line plots side by side in one self-contained SVG. Each panel is a dict with
+    `title`, `xs`, `series` [(name, ys)], and optionally `log_x`, `log_y`, `x_label`."""
+    rows = (len(panels) + columns - 1) // columns
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width * columns}" height="{height * rows}" '
+           'font-family="sans-serif" font-size="11">',
+           f'<rect width="{width * columns}" height="{height * rows}" fill="white"/>']
+    for k, p in enumerate(panels):
+        out += _panel((k % columns) * width, (k // columns) * height, width, height, p["title"], p["xs"],
+                      p["series"], p.get("log_x", False), p.get("log_y", False), p.get("x_label", ""))
+    out.append("</svg>")
+    with open(path, "w") as f:
+        f.write("\n".join(out) + "\n")
