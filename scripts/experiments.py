@@ -33,6 +33,9 @@ def generate(roverloop, path, rovers, jobs, facilities, seed, family=None, batte
 def start_run(roverloop, scenario, out, *flags):
     """Starts `roverloop run` in the background (its output to out/stdout.txt, out/stderr.txt)."""
     os.makedirs(out, exist_ok=True)
+    for stale in ("report.json", "trace.pb"):
+        if os.path.exists(os.path.join(out, stale)):
+            os.remove(os.path.join(out, stale))
     cmd = [roverloop, "run", scenario, "--out", out, *flags]
     stdout = open(os.path.join(out, "stdout.txt"), "w")
     stderr = open(os.path.join(out, "stderr.txt"), "w")
@@ -59,8 +62,6 @@ def finish_run(process, out):
 
 def run(roverloop, scenario, out, *flags):
     """Runs `roverloop run` to its end; its report (see finish_run)."""
-    if os.path.exists(os.path.join(out, "report.json")):
-        os.remove(os.path.join(out, "report.json"))
     return finish_run(start_run(roverloop, scenario, out, *flags), out)
 
 
@@ -145,6 +146,48 @@ def write_svg(path, panels, columns=1, width=640, height=340):
     for k, p in enumerate(panels):
         out += _panel((k % columns) * width, (k // columns) * height, width, height, p["title"], p["xs"],
                       p["series"], p.get("log_x", False), p.get("log_y", False), p.get("x_label", ""))
+    out.append("</svg>")
+    with open(path, "w") as f:
+        f.write("\n".join(out) + "\n")
+
+
+def write_bars(path, panels, width=720, height=300):
+    """Writes grouped bar charts, one above the other, in one self-contained SVG. Each panel is a
+    dict with `title`, `groups` (the x categories) and `series` [(name, values)], one value per
+    group, None for a missing bar."""
+    m_left, m_right, m_top, m_bottom = 56, 110, 28, 30
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height * len(panels)}" '
+           'font-family="sans-serif" font-size="11">',
+           f'<rect width="{width}" height="{height * len(panels)}" fill="white"/>']
+    for k, p in enumerate(panels):
+        y = k * height
+        values = [v for _, vs in p["series"] for v in vs if v is not None]
+        lo, hi = min([0.0] + values), max([0.0] + values)
+        hi = hi + (hi - lo) * 0.05 or 1.0
+        plot_h = height - m_top - m_bottom
+        py = lambda v: y + m_top + (hi - v) / ((hi - lo) or 1) * plot_h
+        group_w = (width - m_left - m_right) / max(1, len(p["groups"]))
+        bar_w = group_w * 0.8 / max(1, len(p["series"]))
+        out += [f'<text x="{m_left}" y="{y + 18}" font-size="13">{p["title"]}</text>',
+                f'<line x1="{m_left}" y1="{py(0):.1f}" x2="{width - m_right}" y2="{py(0):.1f}" stroke="black"/>',
+                f'<line x1="{m_left}" y1="{y + m_top}" x2="{m_left}" y2="{y + height - m_bottom}" stroke="black"/>']
+        for t in range(5):
+            v = lo + (hi - lo) * t / 4
+            out.append(f'<text x="{m_left - 4}" y="{py(v) + 4:.1f}" text-anchor="end">{v:.3g}</text>')
+            out.append(f'<line x1="{m_left}" y1="{py(v):.1f}" x2="{width - m_right}" y2="{py(v):.1f}" stroke="#ddd"/>')
+        for g, group in enumerate(p["groups"]):
+            gx = m_left + g * group_w
+            out.append(f'<text x="{gx + group_w / 2:.1f}" y="{y + height - m_bottom + 14}" '
+                       f'text-anchor="middle">{group}</text>')
+            for i, (_, vs) in enumerate(p["series"]):
+                if vs[g] is None:
+                    continue
+                top, bottom = sorted((py(vs[g]), py(0)))
+                out.append(f'<rect x="{gx + group_w * 0.1 + i * bar_w:.1f}" y="{top:.1f}" width="{bar_w:.1f}" '
+                           f'height="{max(0.5, bottom - top):.1f}" fill="{COLOURS[i % len(COLOURS)]}"/>')
+        for i, (name, _) in enumerate(p["series"]):
+            out.append(f'<text x="{width - m_right + 8}" y="{y + m_top + 8 + 14 * i}" '
+                       f'fill="{COLOURS[i % len(COLOURS)]}">{name}</text>')
     out.append("</svg>")
     with open(path, "w") as f:
         f.write("\n".join(out) + "\n")
