@@ -1,6 +1,7 @@
 """What the experiment scripts share (scripts/fleet-scaling, scripts/fault-campaign,
 scripts/fleet-bench): running roverloop, a text table, CSV, and SVG line plots written
 with the standard library only."""
+import argparse
 import csv
 import json
 import math
@@ -9,6 +10,14 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """argparse's parser, but a bad flag exits with 1 (bad input, as roverloop does), naming it."""
+
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        sys.exit(f"{self.prog}: {message} (see --help)")
 
 
 def roverloop_path(script, given=None):

@@ -1,6 +1,7 @@
 # One GoogleTest executable per library, tests/<folder>/*_test.cc; tests/cli runs the
 # roverloop command (golden exit codes, messages and JSON); tests/layout checks the folder
-# boundaries of DESIGN.md; tests/browser opens the replay viewer in headless Chromium.
+# boundaries of DESIGN.md; tests/browser opens the replay viewer in headless Chromium;
+# tests/scripts runs the experiment scripts' quick modes.
 add_subdirectory(core)
 add_subdirectory(proto)
 add_subdirectory(agents)
@@ -9,6 +10,7 @@ add_subdirectory(coordinator)
 add_subdirectory(cli)
 add_subdirectory(layout)
 add_subdirectory(browser)
+add_subdirectory(scripts)
 
 # Parameterised suites print their parameters by name (a PrintTo per parameter struct): no
 # ctest name shows a parameter's raw bytes, which change from build to build.
