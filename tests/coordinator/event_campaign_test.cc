@@ -123,6 +123,38 @@ TEST(DrawCampaignTest, OnlyKindsWithAPositiveRate) {
   EXPECT_TRUE(DrawCampaign(scenario, EveryKind(), 1, 0).empty());
 }
 
+// Rovers disabled for good: each at most once, never the last one working, and drawn after
+// every other kind, so that turning them on leaves the other draws as they were.
+TEST(DrawCampaignTest, RoversDisabledAtMostAllButOneEachOnceOthersUnchanged) {
+  const proto::Scenario scenario = ThreeRovers();
+  proto::RandomCampaign campaign = EveryKind();
+  campaign.set_rover_disabled_rate(0.01);  // far more than there are rovers
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const std::vector<proto::Event> events = DrawCampaign(scenario, campaign, seed, 20000);
+    std::vector<proto::Event> others;
+    std::map<std::string, int> disabled;
+    for (const proto::Event& e : events) {
+      if (e.has_rover_disabled()) {
+        ++disabled[e.rover_disabled().rover()];
+      } else {
+        others.push_back(e);
+      }
+    }
+    EXPECT_EQ(disabled.size(), 2u) << "seed " << seed << ": all but one of 3 rovers";
+    for (const auto& [rover, times] : disabled) EXPECT_EQ(times, 1) << rover;
+    EXPECT_EQ(Serialized(others), Serialized(DrawCampaign(scenario, EveryKind(), seed, 20000))) << "seed " << seed;
+    proto::EventScript script;
+    for (const proto::Event& e : events) *script.add_events() = e;
+    EXPECT_TRUE(proto::ValidateEventScript(scenario, script).ok()) << "seed " << seed;
+  }
+  // One rover is never disabled.
+  proto::Scenario one = scenario;
+  one.mutable_rovers()->DeleteSubrange(1, one.rovers_size() - 1);
+  proto::RandomCampaign only;
+  only.set_rover_disabled_rate(0.01);
+  EXPECT_TRUE(DrawCampaign(one, only, 1, 20000).empty());
+}
+
 // A huge rate does not run away: a kind draws a bounded number of events.
 TEST(DrawCampaignTest, HugeRateIsBounded) {
   proto::RandomCampaign campaign;
