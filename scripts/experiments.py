@@ -128,11 +128,16 @@ def _panel(x, y, w, h, title, xs, series, log_x, log_y, x_label):
            f'<text x="{x + (w - m_right + m_left) / 2:.1f}" y="{y + h - 6}" text-anchor="middle">{x_label}</text>']
     for v in xs:
         out.append(f'<text x="{px(v):.1f}" y="{y + h - m_bottom + 14}" text-anchor="middle">{v}</text>')
-    for k in range(5):
-        t = y0 + (y1 - y0) * k / 4
+    if log_y:  # a tick at each power of ten
+        y0, y1 = math.floor(y0), math.ceil(y1)
+        ticks = [float(t) for t in range(int(y0), int(y1) + 1)]
+    else:
+        ticks = [y0 + (y1 - y0) * k / 4 for k in range(5)]
+    tick_format = "g" if log_y else ".3g"
+    for t in ticks:
         value = 10 ** t if log_y else t
-        ty = y + h - m_bottom - k / 4 * (h - m_top - m_bottom)
-        out.append(f'<text x="{x + m_left - 4}" y="{ty + 4:.1f}" text-anchor="end">{value:.3g}</text>')
+        ty = py(value)
+        out.append(f'<text x="{x + m_left - 4}" y="{ty + 4:.1f}" text-anchor="end">{value:{tick_format}}</text>')
         out.append(f'<line x1="{x + m_left}" y1="{ty:.1f}" x2="{x + w - m_right}" y2="{ty:.1f}" stroke="#ddd"/>')
     for i, (name, ys) in enumerate(series):
         c = COLOURS[i % len(COLOURS)]
