@@ -77,10 +77,10 @@ def fault_campaign(roverloop, work):
     rules = ["auction", "round-robin", "central"]
     summary = read_csv(os.path.join(work, "fault-campaign.csv"),
                        ["kind", "dispatch", "runs", "faults_per_run", "completion_rate", "missions_completed",
-                        "growth_mean_pct", "growth_worst_pct", "repairs_per_run"])
+                        "missions_failed", "growth_mean_pct", "growth_worst_pct", "repairs_per_run"])
     run_columns = ["kind", "dispatch", "seed", "faults", "delivered", "jobs", "completion", "completed", "makespan",
                    "baseline_makespan", "lower_bound", "growth_pct", "repairs", "agents_lost", "rovers_disabled",
-                   "trace_hash"]
+                   "failed", "failure", "trace_hash"]
     runs = read_csv(os.path.join(work, "fault-campaign-runs.csv"), run_columns)
     check([(r["kind"], r["dispatch"]) for r in summary] == [(k, d) for k in kinds for d in rules],
           f"fault-campaign: summary rows {[(r['kind'], r['dispatch']) for r in summary]}")
@@ -104,6 +104,8 @@ def fault_campaign(roverloop, work):
             check(r["rovers_disabled"] == r["faults"] and int(r["faults"]) <= 1, f"{what}: rovers disabled")
         if r["kind"] not in ("agent_lost", "rover_disabled"):
             check(r["agents_lost"] == "0" and r["rovers_disabled"] == "0", f"{what}: a rover lost without cause")
+        check((r["failed"] == "1") == (r["failure"] != "") and not (r["failed"] == "1" and r["completed"] == "1"),
+              f"{what}: failed {r['failed']}, failure {r['failure']!r}")
         check(len(r["trace_hash"]) == 16, f"{what}: trace hash {r['trace_hash']!r}")
     check(any(r["kind"] == "agent_lost" and r["agents_lost"] == "1" for r in runs),
           "fault-campaign: no agent was lost in the agent_lost runs (the relay never cut a link)")
@@ -115,6 +117,7 @@ def fault_campaign(roverloop, work):
               f"{what}: completion rate {rate}")
         check(int(s["runs"]) == len(sel) and int(s["missions_completed"]) == sum(r["completed"] == "1" for r in sel),
               f"{what}: runs, missions completed")
+        check(int(s["missions_failed"]) == sum(r["failed"] == "1" for r in sel), f"{what}: missions failed")
         if s["growth_mean_pct"]:
             check(float(s["growth_worst_pct"]) >= float(s["growth_mean_pct"]), f"{what}: worst below mean")
     check(len(svg_elements(os.path.join(work, "fault-campaign.svg"), "rect")) > 1, "fault-campaign.svg: no bars")
