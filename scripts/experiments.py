@@ -39,24 +39,17 @@ def generate(roverloop, path, rovers, jobs, facilities, seed, family=None, batte
         sys.exit(f"{' '.join(cmd)} exited {done.returncode}:\n{done.stderr}")
 
 
-def start_run(roverloop, scenario, out, *flags):
-    """Starts `roverloop run` in the background (its output to out/stdout.txt, out/stderr.txt)."""
+def clear_out(out):
+    """Makes the folder `out` of a run, without the report and trace of an earlier one."""
     os.makedirs(out, exist_ok=True)
     for stale in ("report.json", "trace.pb"):
         if os.path.exists(os.path.join(out, stale)):
             os.remove(os.path.join(out, stale))
-    cmd = [roverloop, "run", scenario, "--out", out, *flags]
-    stdout = open(os.path.join(out, "stdout.txt"), "w")
-    stderr = open(os.path.join(out, "stderr.txt"), "w")
-    process = subprocess.Popen(cmd, stdout=stdout, stderr=stderr)
-    stdout.close()
-    stderr.close()
-    process.cmd = cmd
-    return process
 
 
 def finish_run(process, out):
-    """Waits for a run started by start_run; its report.json, or None when it stopped without
+    """Waits for `process`, a `roverloop run` (or `coordinator`) writing into `out` with its
+    stderr in out/stderr.txt; its report.json, or None when it stopped without
     one (the wall-clock cap). Exits on any other failure (bad input, a crash)."""
     code = process.wait()
     report = os.path.join(out, "report.json")
@@ -70,8 +63,14 @@ def finish_run(process, out):
 
 
 def run(roverloop, scenario, out, *flags):
-    """Runs `roverloop run` to its end; its report (see finish_run)."""
-    return finish_run(start_run(roverloop, scenario, out, *flags), out)
+    """Runs `roverloop run` to its end, writing into `out` (its output in out/stdout.txt and
+    out/stderr.txt); its report (see finish_run)."""
+    clear_out(out)
+    cmd = [roverloop, "run", scenario, "--out", out, *flags]
+    with open(os.path.join(out, "stdout.txt"), "w") as stdout, open(os.path.join(out, "stderr.txt"), "w") as stderr:
+        process = subprocess.Popen(cmd, stdout=stdout, stderr=stderr)
+    process.cmd = cmd
+    return finish_run(process, out)
 
 
 def print_table(columns, rows):
