@@ -41,7 +41,8 @@ def svg_elements(path, tag):
 
 
 def fleet_scaling(roverloop, work):
-    out = run_script("fleet-scaling", roverloop, "--quick", "--out", work)
+    # central is skipped on 4 rovers, as the full sweep skips it above its limit.
+    out = run_script("fleet-scaling", roverloop, "--quick", "--central-max", "2", "--out", work)
     columns = ["rovers", "jobs", "facilities", "dispatch", "delivered", "makespan_planned", "makespan",
                "lower_bound", "makespan_over_bound", "jobs_per_1000", "repairs", "messages", "auction_rounds",
                "bids", "wall_s", "real_time_factor", "note"]
@@ -51,6 +52,10 @@ def fleet_scaling(roverloop, work):
           f"fleet-scaling: rows {[(r['rovers'], r['dispatch']) for r in rows]}")
     for r in rows:
         what = f"fleet-scaling {r['rovers']} rovers, {r['dispatch']}"
+        if r["rovers"] == "4" and r["dispatch"] == "central":
+            check(r["note"] == "skipped (> --central-max 2)" and r["makespan"] == "" and r["jobs"] == "8",
+                  f"{what}: not skipped: {r}")
+            continue
         n, jobs, span, bound = int(r["rovers"]), int(r["jobs"]), int(r["makespan"]), int(r["lower_bound"])
         check(jobs == 2 * n and int(r["delivered"]) == jobs, f"{what}: {r['delivered']}/{jobs} delivered, "
               "expected every one of 2 per rover (no faults)")
