@@ -1,6 +1,8 @@
 #include "agents/execution_monitor.h"
 
 #include <algorithm>
+#include <limits>
+#include <utility>
 
 namespace roverloop::agents {
 namespace {
@@ -11,6 +13,69 @@ using core::Time;
 
 std::string Interval(Time from, Time to) {
   return "[" + std::to_string(from) + ", " + std::to_string(to) + ")";
+}
+
+struct Placed {
+  Time from = 0;
+  Time to = 0;
+};
+
+/// Where the other rovers' reservations are held on this rover's copy of each facility.
+/// Fixed intervals on one facility must not overlap (no precedence could order them), but
+/// a breakdown lands on reservations made before it, and reservations collide once their
+/// owners fall behind their plans. So, facility by facility and in order of start (then
+/// of ghost index), each reservation starts no earlier than the one before it ends (the
+/// later one yields, as DESIGN.md's rule says); one that meets a breakdown while running
+/// is paused over it (its block covers the breakdown, which the facility then need not
+/// hold apart); one that would start during a breakdown starts as it ends. `covered[g]`
+/// tells that breakdown g lies inside a reservation's block.
+std::vector<Placed> PlaceReservations(const std::vector<GhostActivity>& ghosts, const std::vector<bool>& absorbed,
+                                      std::vector<bool>& covered) {
+  std::vector<Placed> placed(ghosts.size());
+  for (size_t g = 0; g < ghosts.size(); ++g) placed[g] = {ghosts[g].from, ghosts[g].to};
+  covered.assign(ghosts.size(), false);
+  auto live = [&](size_t g, GhostActivity::Kind kind) {
+    return ghosts[g].kind == kind && !absorbed[g] && ghosts[g].to > ghosts[g].from;
+  };
+  std::vector<size_t> reservations;
+  std::vector<size_t> breakdowns;
+  for (size_t g = 0; g < ghosts.size(); ++g) {
+    if (live(g, GhostActivity::Kind::kReservation)) reservations.push_back(g);
+    if (live(g, GhostActivity::Kind::kFacility)) breakdowns.push_back(g);
+  }
+  auto by_start = [&](size_t a, size_t b) {
+    return std::pair(ghosts[a].facility, ghosts[a].from) < std::pair(ghosts[b].facility, ghosts[b].from) ||
+           (std::pair(ghosts[a].facility, ghosts[a].from) == std::pair(ghosts[b].facility, ghosts[b].from) && a < b);
+  };
+  std::sort(reservations.begin(), reservations.end(), by_start);
+  std::sort(breakdowns.begin(), breakdowns.end(), by_start);
+  int facility = -1;
+  Time cursor = 0;
+  for (size_t g : reservations) {
+    if (ghosts[g].facility != facility) {
+      facility = ghosts[g].facility;
+      cursor = std::numeric_limits<Time>::min();
+    }
+    Placed& p = placed[g];
+    const Time length = p.to - p.from;
+    p.from = std::max(p.from, cursor);
+    p.to = p.from + length;
+    // Breakdowns of one facility are disjoint (Sense merges those that touch), so one pass
+    // in order of start sees each one the block can meet.
+    for (size_t b : breakdowns) {
+      const GhostActivity& down = ghosts[b];
+      if (down.facility != facility || down.to <= p.from || down.from >= p.to) continue;
+      if (down.from > p.from) {
+        p.to += down.to - down.from;
+        covered[b] = true;
+      } else {
+        p.from = down.to;
+        p.to = down.to + length;
+      }
+    }
+    cursor = p.to;
+  }
+  return placed;
 }
 
 }  // namespace
@@ -228,6 +293,8 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
 
   // No arm activity starts before the battery has recharged the deficit of a loss.
   Time recharged = 0;
+  std::vector<bool> covered;
+  const std::vector<Placed> placed = PlaceReservations(ghosts_, absorbed, covered);
   // The energy ghosts' consumptions, listed before the mission's: the world applies a
   // loss before the commands of the same cycle, and the resource levelling blames the
   // later entry of a tie, which must be an arm activity it can delay (a loss is fixed).
@@ -236,13 +303,15 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
     // Ghost g is always activity n + g, so that kept precedences keep their meaning;
     // an absorbed or empty one holds no resource.
     const GhostActivity& ghost = ghosts_[g];
-    const Time from = std::min(ghost.from, horizon);
-    const Time to = std::max(from, std::min(ghost.to, horizon));
+    const Time from = std::min(placed[g].from, horizon);
+    const Time to = std::max(from, std::min(placed[g].to, horizon));
     const ActivityId id = model.AddActivity(kGhostPrefix + ghost.name, to - from);
     model.AddConstraint(core::kOrigin, core::StartOf(id), from, from);
     if (absorbed[g] || (ghost.kind != GhostActivity::Kind::kEnergy && from >= to)) continue;
     switch (ghost.kind) {
       case GhostActivity::Kind::kFacility:
+        if (!covered[g]) model.unary_resources[static_cast<size_t>(ghost.facility)].activities.push_back(id);
+        break;
       case GhostActivity::Kind::kReservation:
         model.unary_resources[static_cast<size_t>(ghost.facility)].activities.push_back(id);
         break;
