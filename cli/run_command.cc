@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -219,9 +220,14 @@ nlohmann::ordered_json MakeReport(const coordinator::Simulation& sim, const coor
         activities.push_back(std::move(entry));
       }
     }
-    battery.push_back({{"rover", rep.rover()},
-                       {"lowest", result.lowest_battery[r]},
-                       {"lowest_time", result.lowest_battery_time[r]}});
+    // A run stopped before its first observation sensed no battery (RunResult holds
+    // INT64_MAX then): the level is absent, not a number.
+    nlohmann::ordered_json entry = {{"rover", rep.rover()}};
+    if (result.lowest_battery[r] != std::numeric_limits<int64_t>::max()) {
+      entry["lowest"] = result.lowest_battery[r];
+      entry["lowest_time"] = result.lowest_battery_time[r];
+    }
+    battery.push_back(std::move(entry));
   }
   report["repairs"] = std::move(repairs);
   report["repair_latency_ms"] = {{"mean", latency_count > 0 ? latency_sum / latency_count : 0.0},
@@ -423,8 +429,12 @@ int RunMission(const RunFlags& flags) {
                 report["repair_latency_ms"]["worst"].get<double>());
   std::cout << line;
   for (const auto& b : report["battery"]) {
-    std::cout << "lowest battery " << b["rover"].get<std::string>() << ": " << b["lowest"].get<int64_t>()
-              << " at t=" << b["lowest_time"].get<int64_t>() << "\n";
+    std::cout << "lowest battery " << b["rover"].get<std::string>() << ": ";
+    if (b.contains("lowest")) {
+      std::cout << b["lowest"].get<int64_t>() << " at t=" << b["lowest_time"].get<int64_t>() << "\n";
+    } else {
+      std::cout << "n/a (not observed before the run stopped)\n";
+    }
   }
   std::cout << "events " << options.events.size() << " scripted";
   if (!options.campaigns.empty()) std::cout << " + " << options.campaigns.size() << " random campaign(s)";

@@ -16,7 +16,7 @@ std::vector<core::Time> Arrivals(core::Prng& prng, double rate, core::Time horiz
   double t = 0.0;
   while (true) {
     t += -std::log(1.0 - prng.Uniform01()) / rate;
-    if (t >= static_cast<double>(horizon) || times.size() > 10000) break;
+    if (t >= static_cast<double>(horizon) || times.size() >= 10000) break;
     times.push_back(static_cast<core::Time>(t));
   }
   return times;
