@@ -13,3 +13,6 @@ target_link_libraries(fleet_solve_benchmark PRIVATE roverloop_proto)
 target_link_libraries(robot_repair_benchmark PRIVATE roverloop_agents roverloop_proto)
 # The travel matrix benchmark builds scenarios (proto).
 target_link_libraries(travel_matrix_benchmark PRIVATE roverloop_proto)
+# The world benchmark drives the Box2D world over a scenario file.
+target_link_libraries(world_benchmark PRIVATE roverloop_world roverloop_proto)
+target_compile_definitions(world_benchmark PRIVATE ROVERLOOP_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")

@@ -126,6 +126,8 @@ RunOptions OptionsOfTrace(const std::vector<proto::TraceRecord>& records) {
 
 core::StatusOr<std::unique_ptr<Simulation>> Simulation::Create(const proto::Scenario& scenario,
                                                                RunOptions options) {
+  // The scenario's one validation in a run: MakeRobotProblem validates, and the world
+  // is built from what it accepted without validating again.
   core::StatusOr<core::RobotProblem> problem = proto::MakeRobotProblem(scenario);
   if (!problem.ok()) return problem.status();
   if (options.step < 1) {

@@ -8,7 +8,6 @@
 #include "core/check.h"
 #include "proto/scenario_loader.h"
 #include "core/fnv1a.h"
-#include "proto/scenario_validator.h"
 #include "world/world_state.h"
 
 namespace roverloop::world {
@@ -32,8 +31,6 @@ World::World(const proto::Scenario& scenario, uint64_t seed, WorldOptions option
 
 core::StatusOr<std::unique_ptr<World>> World::Create(const proto::Scenario& scenario,
                                                      uint64_t seed, WorldOptions options) {
-  core::Status status = proto::ValidateScenario(scenario);
-  if (!status.ok()) return status;
   if (options.arrival_tolerance_m <= 0 || !std::isfinite(options.arrival_tolerance_m)) {
     return core::Status::Error("WorldOptions.arrival_tolerance_m = " +
                                std::to_string(options.arrival_tolerance_m) + ": must be > 0");

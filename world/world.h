@@ -150,7 +150,10 @@ class World {
   /// Precondition: `scenario` is valid (proto::ValidateScenario; the loader checks
   /// it). `seed` roots the slip streams (usually the scenario's seed).
   World(const proto::Scenario& scenario, uint64_t seed, WorldOptions options = {});
-  /// As the constructor, but validates `scenario` first. Errors: the validation errors.
+  /// As the constructor, but checks `options` first. The scenario is not validated
+  /// again: validate it once, before (proto::MakeRobotProblem does, as Simulation::Create
+  /// calls it; or proto::ValidateScenario). Precondition: as the constructor's.
+  /// Errors: an option out of range (arrival_tolerance_m, substeps_per_time_unit).
   static core::StatusOr<std::unique_ptr<World>> Create(const proto::Scenario& scenario,
                                                        uint64_t seed,
                                                        WorldOptions options = {});

@@ -4,10 +4,3 @@ target_link_libraries(roverloop_world_test PRIVATE roverloop_world roverloop_war
 target_compile_definitions(roverloop_world_test PRIVATE
   ROVERLOOP_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(roverloop_world_test DISCOVERY_TIMEOUT 30)
-
-# How many simulated time units per wall second the world reaches (prints figures; not a
-# test: timing belongs to benchmarks, STYLE.md).
-add_executable(roverloop_world_speed world_speed.cc)
-target_link_libraries(roverloop_world_speed PRIVATE roverloop_world roverloop_warnings)
-target_compile_definitions(roverloop_world_speed PRIVATE
-  ROVERLOOP_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")

@@ -499,12 +499,22 @@ TEST(WorldTest, RefusesWhatCannotBeDoneAndNeverCrashes) {
   EXPECT_EQ(world.Inject(bad).message(),
             "Inject: event at time 0: energy_loss.rover = 'ghost': no such rover");
 
-  proto::Scenario invalid = Flat();
-  invalid.mutable_rovers(0)->set_speed(-1);
-  auto created = World::Create(invalid, 1);
+}
+
+// Create checks its options; the scenario was validated once, before (Simulation::Create
+// through MakeRobotProblem), and is not validated again.
+TEST(WorldTest, CreateRefusesBadOptions) {
+  WorldOptions options;
+  options.arrival_tolerance_m = 0;
+  auto created = World::Create(Flat(), 1, options);
   ASSERT_FALSE(created.ok());
-  EXPECT_NE(created.status().message().find("speed = -1"), std::string::npos)
-      << created.status().message();
+  EXPECT_EQ(created.status().message(), "WorldOptions.arrival_tolerance_m = 0.000000: must be > 0");
+  options = {};
+  options.substeps_per_time_unit = 0;
+  created = World::Create(Flat(), 1, options);
+  ASSERT_FALSE(created.ok());
+  EXPECT_EQ(created.status().message(), "WorldOptions.substeps_per_time_unit = 0: must be >= 1");
+  EXPECT_TRUE(World::Create(Flat(), 1).ok());
 }
 
 proto::Scenario Slippery() {
