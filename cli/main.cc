@@ -33,6 +33,16 @@ int main(int argc, char** argv) {
     // --help and --help-all print the help and succeed.
     if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
     const std::vector<CLI::App*> chosen = app.get_subcommands();
+    // A first word that names no subcommand: say so (CLI11 says "A subcommand is required").
+    if (chosen.empty() && argc > 1 && argv[1][0] != '-') {
+      std::string names;
+      for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+      }
+      std::cerr << "roverloop: '" << argv[1] << "' is not a subcommand (subcommands: " << names << ")\n"
+                << "Run 'roverloop --help' for the options.\n";
+      return 1;
+    }
     const std::string command = "roverloop" + (chosen.empty() ? "" : " " + chosen.front()->get_name());
     std::cerr << command << ": " << e.what() << "\n"
               << "Run '" << command << " --help' for the options.\n";

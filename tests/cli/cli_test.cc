@@ -2,84 +2,22 @@
 // its exit code (README: 0 ok, 1 bad input, 2 no valid schedule), the main line of its
 // error, and the JSON fields README documents for `solve --json` and `plan --json`.
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
-extern char** environ;
+#include "run_roverloop.h"
 
 namespace {
 
-namespace fs = std::filesystem;
-
-struct Outcome {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// A fresh folder for one test's files.
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("roverloop_cli_test_" + std::to_string(getpid())) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// Runs `roverloop args...`, stdout and stderr to files (no pipe to fill), and waits.
-Outcome RunRoverloop(const std::vector<std::string>& args) {
-  static int runs = 0;
-  const fs::path dir = TempDir("run" + std::to_string(++runs));
-  const std::string out_path = (dir / "stdout").string(), err_path = (dir / "stderr").string();
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> argv_text = {ROVERLOOP_EXE};
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_text) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  Outcome outcome;
-  pid_t pid = 0;
-  if (posix_spawn(&pid, ROVERLOOP_EXE, &actions, nullptr, argv.data(), environ) != 0) {
-    ADD_FAILURE() << "cannot start " << ROVERLOOP_EXE;
-    posix_spawn_file_actions_destroy(&actions);
-    return outcome;
-  }
-  posix_spawn_file_actions_destroy(&actions);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  outcome.out = ReadAll(out_path);
-  outcome.err = ReadAll(err_path);
-  return outcome;
-}
-
-std::string FirstLine(const std::string& text) { return text.substr(0, text.find('\n')); }
-
-const std::string kScenario = std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single.textproto";
+using namespace roverloop_cli_test;  // NOLINT(build/namespaces): the test helpers
 
 // A 2 x 2 job shop with a known optimum: machine 0 carries 3 + 4, so 7 is the lower
 // bound, reached by job 0 then job 1 on machine 0 and job 1 then job 0 on machine 1.
@@ -241,6 +179,12 @@ TEST(CliRunLimits, WallLimitSaysSo) {
   EXPECT_EQ(FirstLine(stopped.out), "lab-single: NOT completed 0/6 jobs (local repair, seed 1)");
   EXPECT_EQ(FirstLine(stopped.err).rfind("roverloop run: stopped at the wall-clock limit after ", 0), 0u) << stopped.err;
   EXPECT_NE(stopped.err.find("(--wall-limit 1e-09) at t=0, 0/6 jobs delivered"), std::string::npos) << stopped.err;
+  // Stopped before the first observation: no battery was sensed, and none is printed.
+  EXPECT_NE(stopped.out.find("\nlowest battery robot: n/a (not observed before the run stopped)\n"), std::string::npos)
+      << stopped.out;
+  const nlohmann::json report = nlohmann::json::parse(ReadAll(out / "report.json"));
+  ASSERT_EQ(report["battery"].size(), 1u);
+  EXPECT_EQ(report["battery"][0], nlohmann::json({{"rover", "robot"}})) << report["battery"];
 }
 
 // --- files ---------------------------------------------------------------------
