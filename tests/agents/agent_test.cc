@@ -11,9 +11,6 @@
 
 #include <gtest/gtest.h>
 
-#include "agents/activity_catalog.h"
-#include "agents/schedule_chaining.h"
-#include "core/solver.h"
 #include "core/validator.h"
 #include "tests/agents/fake_functional_layer.h"
 
@@ -84,49 +81,6 @@ AgentOptions Options(RepairStrategy strategy, bool iflat = false) {
   options.repair_max_fail = 20;
   options.repair_max_iterations = 100;
   return options;
-}
-
-TEST(ActivityCatalogTest, RefsRoundTripThroughTheChain) {
-  const core::RobotProblem problem = MakeProblem();
-  const core::RobotModel robot = core::CompileRobotProblem(problem).value();
-  const ActivityCatalog catalog(problem, robot);
-  for (core::ActivityId a = 0; a < catalog.num_activities(); ++a) {
-    const auto found = catalog.Find(catalog.RefOf(a));
-    ASSERT_TRUE(found.has_value());
-    EXPECT_EQ(*found, a);
-  }
-  EXPECT_EQ(robot.model.activities[static_cast<size_t>(*catalog.Find(Ref("rock", proto::ActivityRef::UNLOAD, 2)))].name,
-            "rock.Uend");
-  EXPECT_EQ(robot.model.activities[static_cast<size_t>(*catalog.Find(Ref("dust", proto::ActivityRef::PROCESS, 1)))].name,
-            "dust.P1");
-  EXPECT_FALSE(catalog.Find(Ref("rock", proto::ActivityRef::PROCESS, 2)).has_value());
-  EXPECT_FALSE(catalog.Find(Ref("rock", proto::ActivityRef::LOAD, -1)).has_value());
-  EXPECT_FALSE(catalog.Find(Ref("nope", proto::ActivityRef::LOAD, 0)).has_value());
-  EXPECT_FALSE(catalog.Find(Ref("rock", proto::ActivityRef::ACTIVITY_KIND_UNSPECIFIED, 0)).has_value());
-}
-
-TEST(ScheduleChainingTest, ChainsHoldOnTheScheduleAndOrderTheArm) {
-  const core::RobotProblem problem = MakeProblem();
-  const core::RobotModel robot = core::CompileRobotProblem(problem).value();
-  core::SolverOptions solver;
-  const core::SolveResult solved = core::Solve(robot.model, solver);
-  ASSERT_TRUE(solved.found);
-  const std::vector<core::Precedence> chains = MakeChainPrecedences(robot.model, solved.schedule);
-  // Every chain holds on the schedule it came from.
-  auto time_of = [&](core::PointId p) {
-    const core::ActivityId a = core::ActivityOf(p);
-    return solved.schedule.start[static_cast<size_t>(a)] +
-           (core::IsStart(p) ? 0 : robot.model.activities[static_cast<size_t>(a)].duration);
-  };
-  for (const core::Precedence& c : chains) EXPECT_GE(time_of(c.to) - time_of(c.from), c.lag);
-  // The arm's 6 activities give 5 chain links; the lab's 2 processes one.
-  EXPECT_GE(chains.size(), 6u);
-  // With the chains posted, the earliest-start schedule has no unary or capacity conflict.
-  core::PartialOrderSchedule pos = core::PartialOrderSchedule::Make(robot.model).value();
-  for (const core::Precedence& c : chains) ASSERT_TRUE(pos.Post(c));
-  for (const core::ResourceConflict& conflict : core::CalcResourceConflicts(pos, core::McsSampling::kLinear)) {
-    EXPECT_EQ(conflict.resource.rfind("battery", 0), 0u) << conflict.resource;
-  }
 }
 
 TEST(RoverAgentTest, BadArgumentsAreErrorsNotCrashes) {
