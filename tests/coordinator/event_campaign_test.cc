@@ -129,8 +129,7 @@ TEST(DrawCampaignTest, HugeRateIsBounded) {
   campaign.set_energy_loss_rate(1e9);
   campaign.set_max_energy_loss(1);
   const std::vector<proto::Event> events = DrawCampaign(ThreeRovers(), campaign, 1, 1'000'000);
-  EXPECT_GT(events.size(), 1000u);
-  EXPECT_LE(events.size(), 10001u);
+  EXPECT_EQ(events.size(), 10000u) << "at most 10000 events of a kind";
 }
 
 }  // namespace
