@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <regex>
 #include <string>
 #include <vector>
@@ -234,6 +235,27 @@ TEST(CliFiles, DevZeroIsCapped) {
   const Outcome replay = RunRoverloop({"replay", "/dev/zero"});
   EXPECT_EQ(replay.exit_code, 1);
   EXPECT_EQ(replay.err, "roverloop replay: /dev/zero: record 0 at byte 0 is empty: not a roverloop trace\n");
+}
+
+// A scenario that breaks a rule is refused with that rule, once (validated once per
+// run: Simulation::Create validates, the world does not again), by every command.
+TEST(CliFiles, AnInvalidScenarioIsRefusedOnceWithItsRule) {
+  std::ifstream in(kScenario);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string speed = "speed: 0.5";
+  ASSERT_NE(text.find(speed), std::string::npos);
+  text.replace(text.find(speed), speed.size(), "speed: -1");
+  const fs::path path = TempDir("invalid_scenario") / "fast-backwards.textproto";
+  std::ofstream(path) << text;
+  const std::string rule = path.string() + ": rovers[0] 'robot': speed = -1: must be > 0 and finite\n";
+  for (const std::string command : {"run", "coordinator", "plan"}) {
+    std::vector<std::string> args = {command, path.string(), "--out", (TempDir("invalid_out") / command).string()};
+    if (command == "coordinator") args.insert(args.end(), {"--listen", "127.0.0.1:0"});
+    if (command == "plan") args.resize(2);
+    const Outcome o = RunRoverloop(args);
+    EXPECT_EQ(o.exit_code, 1) << command;
+    EXPECT_EQ(o.err, "roverloop " + command + ": " + rule);
+  }
 }
 
 TEST(CliFiles, MissingFile) {
