@@ -347,4 +347,56 @@ TEST(CliJson, PlanScenario) {
   EXPECT_TRUE(j.at("problem").contains("jobs"));
 }
 
+// The fields of report.json that README documents, on lab-single with one event of
+// each kind.
+TEST(CliJson, RunReport) {
+  const fs::path out = TempDir("run_report");
+  const Outcome o = RunRoverloop({"run", kScenario, "--events",
+                                  std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto", "--out",
+                                  out.string()});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json r = nlohmann::json::parse(ReadAll(out / "report.json"));
+  EXPECT_EQ(r.at("total_jobs"), 6);
+  EXPECT_EQ(r.at("completed_jobs"), 6);
+  EXPECT_EQ(r.at("makespan_planned"), 9738);
+  EXPECT_GE(r.at("makespan_actual").get<int64_t>(), 9738);
+  ASSERT_FALSE(r.at("repairs").empty()) << "the events call for repairs";
+  for (const nlohmann::json& repair : r.at("repairs")) {
+    for (const char* field : {"time", "rover", "strategy", "cause", "succeeded", "makespan_before", "makespan_after",
+                              "work", "latency_ms"}) {
+      EXPECT_TRUE(repair.contains(field)) << field << " in " << repair.dump();
+    }
+  }
+  ASSERT_FALSE(r.at("activities").empty());
+  for (const nlohmann::json& a : r.at("activities")) {
+    for (const char* field : {"job", "kind", "location", "facility", "rover", "start", "end", "planned_start",
+                              "planned_end"}) {
+      EXPECT_TRUE(a.contains(field)) << field << " in " << a.dump();
+    }
+  }
+  ASSERT_EQ(r.at("jobs").size(), 6u);
+  for (const nlohmann::json& job : r.at("jobs")) {
+    EXPECT_EQ(job.at("rover"), "robot");
+    EXPECT_EQ(job.at("delivered"), true);
+    EXPECT_EQ(job.at("why"), "");
+  }
+  EXPECT_FALSE(r.at("events").empty());
+  ASSERT_EQ(r.at("battery").size(), 1u);
+  EXPECT_TRUE(r.at("battery")[0].at("lowest").is_number_integer());
+  EXPECT_TRUE(r.at("battery")[0].at("lowest_time").is_number_integer());
+  for (const char* field : {"observations", "messages", "message_bytes", "agents_lost", "agents_rejoined"}) {
+    EXPECT_TRUE(r.at(field).is_number_integer()) << field;
+  }
+  EXPECT_EQ(r.at("agents_lost"), 0);
+  EXPECT_TRUE(r.at("wall_s").is_number());
+  EXPECT_TRUE(r.at("cpu_s").at("coordinator").is_number());
+  EXPECT_TRUE(r.at("cpu_s").at("agent_processes").is_number());
+  for (const char* field : {"dispatch", "dealt", "auction_rounds", "bids", "rovers_disabled"}) {
+    EXPECT_TRUE(r.contains(field)) << field;
+  }
+  // The last line of stdout is the trace hash, the report's too.
+  const std::string last = o.out.substr(o.out.rfind("trace-hash: "));
+  EXPECT_EQ(last, "trace-hash: " + r.at("trace_hash").get<std::string>() + "\n");
+}
+
 }  // namespace
