@@ -1,3 +1,7 @@
+// The world as a whole (world/world.cc): its state at time 0, charging, events that
+// become known and take effect, what it refuses, its options, its state hash, two
+// rovers sharing a facility, jumping the clock, and a manual tour of lab-single. The
+// drive and the arm have test files of their own (world_drive_test, world_arm_test).
 #include "world/world.h"
 
 #include <gtest/gtest.h>
@@ -7,101 +11,14 @@
 #include <vector>
 
 #include "proto/scenario_loader.h"
+#include "tests/world/world_fixture.h"
 
 namespace roverloop::world {
 namespace {
 
+using namespace world_test;  // NOLINT(build/namespaces): the shared fixture
 using proto::ActionReport;
 using proto::Command;
-
-constexpr char kFlat[] = R"pb(
-  name: "flat"
-  seed: 7
-  sites { name: "a" x: 0 y: 0 }
-  sites { name: "b" x: 20 y: 0 }
-  sites { name: "c" x: 0 y: 10 }
-  sites { name: "lab" x: 10 y: 0 }
-  facilities { name: "f" site: "lab" }
-  jobs {
-    name: "j"
-    origin: "a"
-    operations { facility: "f" processing_time: 30 }
-    destination: "b"
-  }
-  jobs { name: "k" origin: "a" destination: "b" }
-  rovers {
-    name: "r"
-    depot: "a"
-    speed: 1
-    load_duration: 5
-    unload_duration: 4
-    capacity: 1
-    energy_per_load: 10
-    energy_per_unload: 5
-    energy_per_metre: 2
-    battery_capacity: 1000
-    charge_rate: 0
-  }
-)pb";
-
-proto::Scenario Parse(const std::string& text) {
-  auto s = proto::ParseScenarioText(text, "test");
-  EXPECT_TRUE(s.ok()) << s.status().message();
-  EXPECT_TRUE(proto::ValidateScenario(*s).ok()) << proto::ValidateScenario(*s).message();
-  return *s;
-}
-
-proto::Scenario Flat() { return Parse(kFlat); }
-
-Command MakeCommand(Command::Kind kind, const std::string& location, const std::string& job = "") {
-  Command c;
-  c.set_kind(kind);
-  c.set_rover("r");
-  c.set_location(location);
-  c.set_job(job);
-  return c;
-}
-
-// Runs a world the way the SPA loop does and keeps every report of rover 0.
-class Driver {
- public:
-  explicit Driver(World& world) : world_(world) {}
-
-  void Do(const Command& c) { ASSERT_TRUE(world_.Apply(c).ok()); }
-
-  // Advances until rover 0 reports `kind` (returned), or `limit` time units pass.
-  ActionReport Until(ActionReport::Kind kind, core::Time limit = 10000) {
-    const core::Time end = world_.time() + limit;
-    for (;;) {
-      const proto::Observation o = world_.Observe(0);
-      last_ = o;
-      for (const ActionReport& r : o.reports()) log_.push_back(r);
-      for (size_t i = seen_; i < log_.size(); ++i) {
-        if (log_[i].kind() == kind) {
-          seen_ = i + 1;
-          return log_[i];
-        }
-      }
-      seen_ = log_.size();
-      if (world_.time() >= end) {
-        ADD_FAILURE() << "no " << ActionReport::Kind_Name(kind) << " by time " << end;
-        return ActionReport();
-      }
-      const core::Time step =
-          world_.driving(0) ? 1 : std::min(world_.NextChange(), end) - world_.time();
-      world_.Advance(std::max<core::Time>(step, 1));
-    }
-  }
-
-  const proto::Observation& last() const { return last_; }
-  const std::vector<ActionReport>& log() const { return log_; }
-
- private:
-  World& world_;
-  std::vector<ActionReport> log_;
-  size_t seen_ = 0;
-  proto::Observation last_;
-};
 
 TEST(WorldTest, StartsAtDepotAtRest) {
   World world(Flat(), 1);
@@ -122,137 +39,6 @@ TEST(WorldTest, StartsAtDepotAtRest) {
   EXPECT_EQ(world.rover_names(), std::vector<std::string>{"r"});
 }
 
-TEST(WorldTest, DrivesStraightInDistanceOverSpeed) {
-  World world(Flat(), 1);
-  Driver d(world);
-  d.Do(MakeCommand(Command::START_MOVING, "b"));
-  world.Advance(1);
-  EXPECT_TRUE(world.Busy());
-  EXPECT_EQ(world.Observe(0).at_site(), "");
-  const ActionReport arrived = d.Until(ActionReport::ARRIVED);
-  EXPECT_EQ(arrived.site(), "b");
-  // 20 m at 1 m per time unit, heading already east: no turn.
-  EXPECT_GE(arrived.time(), 20);
-  EXPECT_LE(arrived.time(), 21);
-  EXPECT_NEAR(arrived.distance_m(), 20.0, 0.05);
-  EXPECT_NEAR(arrived.rotation_rad(), 0.0, 1e-6);
-  const proto::Observation o = world.Observe(0);
-  EXPECT_LE(std::hypot(o.x() - 20.0, o.y()), 0.5);
-  EXPECT_EQ(o.at_site(), "b");
-  EXPECT_FALSE(world.Busy());
-  // The path: from the start, once per time unit, to the arrival.
-  const std::vector<PathPoint>& path = world.path(0);
-  ASSERT_GE(path.size(), 21u);
-  EXPECT_EQ(path.front().time, 0);
-  EXPECT_NEAR(path.back().x, 20.0, 0.5);
-  for (size_t i = 1; i < path.size(); ++i) EXPECT_EQ(path[i].time, path[i - 1].time + 1);
-}
-
-TEST(WorldTest, TurnsThenDrivesAndTheTurnTakesTime) {
-  World world(Flat(), 1);
-  Driver d(world);
-  d.Do(MakeCommand(Command::START_MOVING, "c"));  // 10 m due north: a quarter turn first
-  const ActionReport arrived = d.Until(ActionReport::ARRIVED);
-  const double turn = std::numbers::pi / 2;  // at 1 rad per time unit
-  EXPECT_GE(arrived.time(), static_cast<core::Time>(std::floor(10.0 + turn)));
-  EXPECT_LE(arrived.time(), static_cast<core::Time>(std::ceil(10.0 + turn)) + 1);
-  EXPECT_NEAR(arrived.rotation_rad(), turn, 0.02);
-  EXPECT_NEAR(arrived.distance_m(), 10.0, 0.05);
-  EXPECT_NEAR(world.rover_pose(0).heading, turn, 0.02);
-}
-
-TEST(WorldTest, FollowsTheWaypointsOfARoute) {
-  World world(Flat(), 1);
-  Driver d(world);
-  // To b (20, 0) by way of (10, 10): two legs of sqrt(200) m, a turn of pi/4 to start
-  // and a right angle at the waypoint.
-  Command move = MakeCommand(Command::START_MOVING, "b");
-  proto::Point* via = move.add_waypoints();
-  via->set_x(10);
-  via->set_y(10);
-  d.Do(move);
-  const ActionReport arrived = d.Until(ActionReport::ARRIVED);
-  EXPECT_EQ(arrived.site(), "b");
-  const double legs = 2 * std::sqrt(200.0);
-  EXPECT_NEAR(arrived.distance_m(), legs, 0.05);
-  EXPECT_NEAR(arrived.rotation_rad(), std::numbers::pi / 4 + std::numbers::pi / 2, 0.03);
-  EXPECT_LE(arrived.time(), static_cast<core::Time>(std::ceil(legs + 3 * std::numbers::pi / 4)) + 1);
-  // The path passes the waypoint.
-  double closest = 1e9;
-  for (const PathPoint& p : world.path(0)) closest = std::min(closest, std::hypot(p.x - 10, p.y - 10));
-  EXPECT_LT(closest, 0.6);
-  // Energy follows the metres driven: 2 per metre.
-  EXPECT_NEAR(static_cast<double>(1000 - world.battery_level(0)), 2 * legs, 2.0);
-}
-
-TEST(WorldTest, RefusesARouteAcrossImpassableGroundOrOutOfRange) {
-  proto::Scenario cliffs = Flat();
-  proto::TerrainZone* zone = cliffs.add_terrain();
-  zone->set_name("cliff");
-  zone->mutable_rectangle()->set_x_min(14);
-  zone->mutable_rectangle()->set_x_max(16);
-  zone->mutable_rectangle()->set_y_min(-5);
-  zone->mutable_rectangle()->set_y_max(5);
-  zone->set_speed_factor(0);
-  World world(cliffs, 1);
-  Driver d(world);
-  d.Do(MakeCommand(Command::START_MOVING, "b"));
-  ActionReport refused = d.Until(ActionReport::REFUSED);
-  EXPECT_EQ(refused.reason(),
-            "r: START_MOVING to 'b': the leg (0.000000, 0.000000) -> (20.000000, 0.000000) crosses "
-            "impassable terrain zone 'cliff': route around it");
-  EXPECT_FALSE(world.driving(0));
-  Command far = MakeCommand(Command::START_MOVING, "b");
-  far.add_waypoints()->set_x(2e9);
-  d.Do(far);
-  refused = d.Until(ActionReport::REFUSED);
-  EXPECT_NE(refused.reason().find("waypoints[0] = (2000000000.000000, 0.000000): coordinates must be finite"),
-            std::string::npos)
-      << refused.reason();
-  // Round the cliff it goes.
-  Command around = MakeCommand(Command::START_MOVING, "b");
-  for (const auto& [x, y] : std::vector<std::pair<double, double>>{{13, 6}, {17, 6}}) {
-    proto::Point* p = around.add_waypoints();
-    p->set_x(x);
-    p->set_y(y);
-  }
-  d.Do(around);
-  EXPECT_EQ(d.Until(ActionReport::ARRIVED).site(), "b");
-}
-
-TEST(WorldTest, RuggedTerrainIsSlower) {
-  proto::Scenario rugged = Flat();
-  proto::TerrainZone* zone = rugged.add_terrain();
-  zone->set_name("sand");
-  zone->mutable_rectangle()->set_x_min(5);
-  zone->mutable_rectangle()->set_x_max(15);
-  zone->mutable_rectangle()->set_y_min(-5);
-  zone->mutable_rectangle()->set_y_max(5);
-  zone->set_speed_factor(0.5);
-  World world(rugged, 1);
-  ASSERT_EQ(world.terrain().size(), 1u);
-  Driver d(world);
-  d.Do(MakeCommand(Command::START_MOVING, "b"));
-  const ActionReport arrived = d.Until(ActionReport::ARRIVED);
-  // 10 m at full speed and 10 m at half speed: 30 time units instead of 20.
-  EXPECT_GE(arrived.time(), 30);
-  EXPECT_LE(arrived.time(), 31);
-  EXPECT_NEAR(arrived.distance_m(), 20.0, 0.05);
-}
-
-TEST(WorldTest, BatteryDrainsByDistanceDriven) {
-  World world(Flat(), 1);
-  Driver d(world);
-  d.Do(MakeCommand(Command::START_MOVING, "b"));
-  const ActionReport arrived = d.Until(ActionReport::ARRIVED);
-  // 2 energy units per metre, whole units only: 1000 - floor(2 * 20) give or take
-  // the fraction of a unit still accumulating.
-  const int64_t expected = 1000 - static_cast<int64_t>(std::floor(2.0 * arrived.distance_m()));
-  EXPECT_NEAR(static_cast<double>(world.battery_level(0)), static_cast<double>(expected), 1.0);
-  EXPECT_LE(world.battery_level(0), 961);
-  EXPECT_GE(world.battery_level(0), 960);
-}
-
 TEST(WorldTest, BatteryChargesUpToItsCapacityNeverAbove) {
   proto::Scenario s = Flat();
   s.mutable_rovers(0)->set_charge_rate(3);
@@ -267,103 +53,6 @@ TEST(WorldTest, BatteryChargesUpToItsCapacityNeverAbove) {
   world.Advance(1000);
   EXPECT_EQ(world.battery_level(0), 1000);
   EXPECT_EQ(world.time(), 1034);
-}
-
-TEST(WorldTest, EmptyBatteryStopsTheRover) {
-  proto::Scenario s = Flat();
-  s.mutable_rovers(0)->set_energy_per_metre(10);
-  s.mutable_rovers(0)->set_initial_level(100);
-  s.mutable_rovers(0)->set_energy_per_load(0);
-  s.mutable_rovers(0)->set_energy_per_unload(0);
-  World world(s, 1);
-  Driver d(world);
-  d.Do(MakeCommand(Command::START_MOVING, "b"));
-  const ActionReport refused = d.Until(ActionReport::REFUSED, 40);
-  EXPECT_NE(refused.reason().find("battery empty"), std::string::npos) << refused.reason();
-  EXPECT_FALSE(world.driving(0));
-  EXPECT_GE(world.battery_level(0), 0);
-  EXPECT_NEAR(world.rover_pose(0).x, 10.0, 0.2);  // 100 units buy 10 m
-}
-
-TEST(WorldTest, LoadUnloadCycleAndTheFacilityProcessesForItsTime) {
-  World world(Flat(), 1);
-  Driver d(world);
-  d.Do(MakeCommand(Command::START_LOAD, "a", "j"));
-  const ActionReport load_started = d.Until(ActionReport::LOAD_STARTED);
-  EXPECT_EQ(load_started.time(), 0);
-  EXPECT_EQ(load_started.activity().kind(), proto::ActivityRef::LOAD);
-  EXPECT_EQ(load_started.activity().index(), 0);
-  EXPECT_EQ(world.battery_level(0), 990);  // energy_per_load, at the start
-  EXPECT_TRUE(world.Busy());
-  EXPECT_EQ(world.NextChange(), 5);
-  EXPECT_EQ(d.Until(ActionReport::LOAD_DONE).time(), 5);
-  EXPECT_EQ(d.last().carried(), 1);
-
-  d.Do(MakeCommand(Command::START_MOVING, "lab"));
-  d.Until(ActionReport::ARRIVED);
-  d.Do(MakeCommand(Command::START_UNLOAD, "lab", "j"));
-  const ActionReport unload_done = d.Until(ActionReport::UNLOAD_DONE);
-  const ActionReport process_started = d.Until(ActionReport::PROCESS_STARTED);
-  EXPECT_EQ(process_started.time(), unload_done.time());
-  EXPECT_EQ(process_started.facility(), "f");
-  EXPECT_EQ(world.Observe(0).facilities(0).processing_job(), "j");
-
-  // The item cannot be loaded back while it is processed.
-  d.Do(MakeCommand(Command::START_LOAD, "lab", "j"));
-  const ActionReport refused = d.Until(ActionReport::REFUSED);
-  EXPECT_EQ(refused.reason(),
-            "r: START_LOAD 'j' at 'lab': its item is still being processed by 'f' (30 time "
-            "units of work left)");
-
-  const ActionReport process_done = d.Until(ActionReport::PROCESS_DONE);
-  EXPECT_EQ(process_done.time() - process_started.time(), 30);
-  EXPECT_EQ(process_done.activity().kind(), proto::ActivityRef::PROCESS);
-  EXPECT_EQ(process_done.activity().index(), 1);
-
-  d.Do(MakeCommand(Command::START_LOAD, "lab", "j"));
-  EXPECT_EQ(d.Until(ActionReport::LOAD_DONE).activity().index(), 1);
-  d.Do(MakeCommand(Command::START_MOVING, "b"));
-  d.Until(ActionReport::ARRIVED);
-  d.Do(MakeCommand(Command::START_UNLOAD, "b", "j"));
-  const ActionReport delivered = d.Until(ActionReport::UNLOAD_DONE);
-  EXPECT_EQ(delivered.activity().index(), 2);
-  EXPECT_EQ(world.completed_jobs(), 1);
-  EXPECT_EQ(world.Observe(0).carried(), 0);
-  EXPECT_FALSE(world.Busy());
-}
-
-TEST(WorldTest, DurationChangesAndDelaysTakeExactlyTheirAmount) {
-  World world(Flat(), 1);
-  proto::Event longer_load;
-  longer_load.mutable_duration_change()->mutable_activity()->set_job("j");
-  longer_load.mutable_duration_change()->mutable_activity()->set_kind(proto::ActivityRef::LOAD);
-  longer_load.mutable_duration_change()->set_extra(3);
-  ASSERT_TRUE(world.Inject(longer_load).ok());
-  proto::Event later_load;
-  later_load.mutable_activity_delay()->mutable_activity()->set_job("j");
-  later_load.mutable_activity_delay()->mutable_activity()->set_kind(proto::ActivityRef::LOAD);
-  later_load.mutable_activity_delay()->set_amount(6);
-  ASSERT_TRUE(world.Inject(later_load).ok());
-  proto::Event longer_process;
-  longer_process.set_time(40);  // known while the item is processed
-  longer_process.mutable_duration_change()->mutable_activity()->set_job("j");
-  longer_process.mutable_duration_change()->mutable_activity()->set_kind(
-      proto::ActivityRef::PROCESS);
-  longer_process.mutable_duration_change()->mutable_activity()->set_index(1);
-  longer_process.mutable_duration_change()->set_extra(7);
-  ASSERT_TRUE(world.Inject(longer_process).ok());
-
-  Driver d(world);
-  d.Do(MakeCommand(Command::START_LOAD, "a", "j"));
-  EXPECT_EQ(d.Until(ActionReport::LOAD_STARTED).time(), 6);
-  EXPECT_EQ(d.Until(ActionReport::LOAD_DONE).time(), 6 + 5 + 3);
-  d.Do(MakeCommand(Command::START_MOVING, "lab"));
-  d.Until(ActionReport::ARRIVED);
-  d.Do(MakeCommand(Command::START_UNLOAD, "lab", "j"));
-  const core::Time start = d.Until(ActionReport::PROCESS_STARTED).time();
-  ASSERT_LT(start, 40);
-  EXPECT_EQ(d.Until(ActionReport::PROCESS_DONE).time() - start, 30 + 7);
-  for (const ActionReport& r : d.log()) EXPECT_NE(r.kind(), ActionReport::REFUSED) << r.reason();
 }
 
 TEST(WorldTest, EventsBecomeKnownAtTheirTimeAndAreObservedOnce) {
@@ -426,34 +115,6 @@ TEST(WorldTest, BreakdownPausesProcessingAndDelaysItsStart) {
   EXPECT_TRUE(other.Busy());
   EXPECT_EQ(e.Until(ActionReport::PROCESS_STARTED).time(), 100);
   EXPECT_EQ(e.Until(ActionReport::PROCESS_DONE).time(), 130);
-}
-
-TEST(WorldTest, CapacityLossRefusesALoadWithAReason) {
-  World world(Flat(), 1);
-  proto::Event loss;
-  loss.mutable_capacity_loss()->set_rover("r");
-  loss.mutable_capacity_loss()->set_amount(1);
-  loss.mutable_capacity_loss()->set_from(0);
-  loss.mutable_capacity_loss()->set_to(100);
-  ASSERT_TRUE(world.Inject(loss).ok());
-  EXPECT_EQ(world.Observe(0).capacity_now(), 0);
-  Driver d(world);
-  d.Do(MakeCommand(Command::START_LOAD, "a", "j"));
-  const ActionReport refused = d.Until(ActionReport::REFUSED);
-  EXPECT_EQ(refused.reason(),
-            "r: START_LOAD 'j' at 'a': capacity now 0 (1 less 1 lost over [0, 100)), already "
-            "carrying 0");
-  EXPECT_EQ(refused.job(), "j");
-  EXPECT_EQ(world.battery_level(0), 1000);  // nothing consumed
-  EXPECT_EQ(world.NextChange(), 100);
-  world.Advance(100);
-  EXPECT_EQ(world.Observe(0).capacity_now(), 1);
-  d.Do(MakeCommand(Command::START_LOAD, "a", "j"));
-  EXPECT_EQ(d.Until(ActionReport::LOAD_DONE).time(), 105);
-  // Now full: a second item does not fit.
-  d.Do(MakeCommand(Command::START_LOAD, "a", "k"));
-  EXPECT_NE(d.Until(ActionReport::REFUSED).reason().find("capacity now 1, already carrying 1"),
-            std::string::npos);
 }
 
 TEST(WorldTest, RefusesWhatCannotBeDoneAndNeverCrashes) {
@@ -695,26 +356,6 @@ TEST(WorldTest, LabSingleManualTour) {
   EXPECT_EQ(done, 2);
   EXPECT_GT(world.path(0).size(), 100u);
   EXPECT_LE(world.battery_level(0), 1600);
-}
-
-TEST(WorldTest, LunarOxygenBoulderFieldSlowsTheHauler) {
-  auto scenario = proto::LoadScenarioFile(std::string(ROVERLOOP_SCENARIOS_DIR) +
-                                          "/lunar-oxygen.textproto");
-  ASSERT_TRUE(scenario.ok()) << scenario.status().message();
-  World world(*scenario, scenario->seed());
-  Driver d(world);
-  Command go = MakeCommand(Command::START_MOVING, "mine_crater");
-  go.set_rover("hauler");
-  d.Do(go);
-  const ActionReport arrived = d.Until(ActionReport::ARRIVED, 20000);
-  const double straight = std::hypot(-340.0, 360.0);
-  const double speed = scenario->rovers(0).speed();
-  // The last stretch crosses the crater rim (speed factor 0.4, slips).
-  EXPECT_GT(static_cast<double>(arrived.time()), straight / speed + 100);
-  EXPECT_GE(arrived.distance_m(), straight - 0.5);
-  const Pose p = world.rover_pose(0);
-  EXPECT_LE(std::hypot(p.x + 340.0, p.y - 360.0), 0.5);
-  EXPECT_EQ(world.Observe(0).at_site(), "mine_crater");
 }
 
 }  // namespace
