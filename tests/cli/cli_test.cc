@@ -2,84 +2,23 @@
 // its exit code (README: 0 ok, 1 bad input, 2 no valid schedule), the main line of its
 // error, and the JSON fields README documents for `solve --json` and `plan --json`.
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <regex>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
-extern char** environ;
+#include "run_roverloop.h"
 
 namespace {
 
-namespace fs = std::filesystem;
-
-struct Outcome {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// A fresh folder for one test's files.
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("roverloop_cli_test_" + std::to_string(getpid())) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// Runs `roverloop args...`, stdout and stderr to files (no pipe to fill), and waits.
-Outcome RunRoverloop(const std::vector<std::string>& args) {
-  static int runs = 0;
-  const fs::path dir = TempDir("run" + std::to_string(++runs));
-  const std::string out_path = (dir / "stdout").string(), err_path = (dir / "stderr").string();
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> argv_text = {ROVERLOOP_EXE};
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_text) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  Outcome outcome;
-  pid_t pid = 0;
-  if (posix_spawn(&pid, ROVERLOOP_EXE, &actions, nullptr, argv.data(), environ) != 0) {
-    ADD_FAILURE() << "cannot start " << ROVERLOOP_EXE;
-    posix_spawn_file_actions_destroy(&actions);
-    return outcome;
-  }
-  posix_spawn_file_actions_destroy(&actions);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  outcome.out = ReadAll(out_path);
-  outcome.err = ReadAll(err_path);
-  return outcome;
-}
-
-std::string FirstLine(const std::string& text) { return text.substr(0, text.find('\n')); }
-
-const std::string kScenario = std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single.textproto";
+using namespace roverloop_cli_test;  // NOLINT(build/namespaces): the test helpers
 
 // A 2 x 2 job shop with a known optimum: machine 0 carries 3 + 4, so 7 is the lower
 // bound, reached by job 0 then job 1 on machine 0 and job 1 then job 0 on machine 1.
@@ -241,6 +180,12 @@ TEST(CliRunLimits, WallLimitSaysSo) {
   EXPECT_EQ(FirstLine(stopped.out), "lab-single: NOT completed 0/6 jobs (local repair, seed 1)");
   EXPECT_EQ(FirstLine(stopped.err).rfind("roverloop run: stopped at the wall-clock limit after ", 0), 0u) << stopped.err;
   EXPECT_NE(stopped.err.find("(--wall-limit 1e-09) at t=0, 0/6 jobs delivered"), std::string::npos) << stopped.err;
+  // Stopped before the first observation: no battery was sensed, and none is printed.
+  EXPECT_NE(stopped.out.find("\nlowest battery robot: n/a (not observed before the run stopped)\n"), std::string::npos)
+      << stopped.out;
+  const nlohmann::json report = nlohmann::json::parse(ReadAll(out / "report.json"));
+  ASSERT_EQ(report["battery"].size(), 1u);
+  EXPECT_EQ(report["battery"][0], nlohmann::json({{"rover", "robot"}})) << report["battery"];
 }
 
 // --- files ---------------------------------------------------------------------
@@ -290,6 +235,27 @@ TEST(CliFiles, DevZeroIsCapped) {
   const Outcome replay = RunRoverloop({"replay", "/dev/zero"});
   EXPECT_EQ(replay.exit_code, 1);
   EXPECT_EQ(replay.err, "roverloop replay: /dev/zero: record 0 at byte 0 is empty: not a roverloop trace\n");
+}
+
+// A scenario that breaks a rule is refused with that rule, once (validated once per
+// run: Simulation::Create validates, the world does not again), by every command.
+TEST(CliFiles, AnInvalidScenarioIsRefusedOnceWithItsRule) {
+  std::ifstream in(kScenario);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string speed = "speed: 0.5";
+  ASSERT_NE(text.find(speed), std::string::npos);
+  text.replace(text.find(speed), speed.size(), "speed: -1");
+  const fs::path path = TempDir("invalid_scenario") / "fast-backwards.textproto";
+  std::ofstream(path) << text;
+  const std::string rule = path.string() + ": rovers[0] 'robot': speed = -1: must be > 0 and finite\n";
+  for (const std::string command : {"run", "coordinator", "plan"}) {
+    std::vector<std::string> args = {command, path.string(), "--out", (TempDir("invalid_out") / command).string()};
+    if (command == "coordinator") args.insert(args.end(), {"--listen", "127.0.0.1:0"});
+    if (command == "plan") args.resize(2);
+    const Outcome o = RunRoverloop(args);
+    EXPECT_EQ(o.exit_code, 1) << command;
+    EXPECT_EQ(o.err, "roverloop " + command + ": " + rule);
+  }
 }
 
 TEST(CliFiles, MissingFile) {
@@ -379,6 +345,58 @@ TEST(CliJson, PlanScenario) {
   EXPECT_TRUE(j.at("problem").is_object());
   EXPECT_TRUE(j.at("problem").contains("sites"));
   EXPECT_TRUE(j.at("problem").contains("jobs"));
+}
+
+// The fields of report.json that README documents, on lab-single with one event of
+// each kind.
+TEST(CliJson, RunReport) {
+  const fs::path out = TempDir("run_report");
+  const Outcome o = RunRoverloop({"run", kScenario, "--events",
+                                  std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto", "--out",
+                                  out.string()});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json r = nlohmann::json::parse(ReadAll(out / "report.json"));
+  EXPECT_EQ(r.at("total_jobs"), 6);
+  EXPECT_EQ(r.at("completed_jobs"), 6);
+  EXPECT_EQ(r.at("makespan_planned"), 9738);
+  EXPECT_GE(r.at("makespan_actual").get<int64_t>(), 9738);
+  ASSERT_FALSE(r.at("repairs").empty()) << "the events call for repairs";
+  for (const nlohmann::json& repair : r.at("repairs")) {
+    for (const char* field : {"time", "rover", "strategy", "cause", "succeeded", "makespan_before", "makespan_after",
+                              "work", "latency_ms"}) {
+      EXPECT_TRUE(repair.contains(field)) << field << " in " << repair.dump();
+    }
+  }
+  ASSERT_FALSE(r.at("activities").empty());
+  for (const nlohmann::json& a : r.at("activities")) {
+    for (const char* field : {"job", "kind", "location", "facility", "rover", "start", "end", "planned_start",
+                              "planned_end"}) {
+      EXPECT_TRUE(a.contains(field)) << field << " in " << a.dump();
+    }
+  }
+  ASSERT_EQ(r.at("jobs").size(), 6u);
+  for (const nlohmann::json& job : r.at("jobs")) {
+    EXPECT_EQ(job.at("rover"), "robot");
+    EXPECT_EQ(job.at("delivered"), true);
+    EXPECT_EQ(job.at("why"), "");
+  }
+  EXPECT_FALSE(r.at("events").empty());
+  ASSERT_EQ(r.at("battery").size(), 1u);
+  EXPECT_TRUE(r.at("battery")[0].at("lowest").is_number_integer());
+  EXPECT_TRUE(r.at("battery")[0].at("lowest_time").is_number_integer());
+  for (const char* field : {"observations", "messages", "message_bytes", "agents_lost", "agents_rejoined"}) {
+    EXPECT_TRUE(r.at(field).is_number_integer()) << field;
+  }
+  EXPECT_EQ(r.at("agents_lost"), 0);
+  EXPECT_TRUE(r.at("wall_s").is_number());
+  EXPECT_TRUE(r.at("cpu_s").at("coordinator").is_number());
+  EXPECT_TRUE(r.at("cpu_s").at("agent_processes").is_number());
+  for (const char* field : {"dispatch", "dealt", "auction_rounds", "bids", "rovers_disabled"}) {
+    EXPECT_TRUE(r.contains(field)) << field;
+  }
+  // The last line of stdout is the trace hash, the report's too.
+  const std::string last = o.out.substr(o.out.rfind("trace-hash: "));
+  EXPECT_EQ(last, "trace-hash: " + r.at("trace_hash").get<std::string>() + "\n");
 }
 
 }  // namespace
