@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <thread>
 
 namespace roverloop::coordinator {
@@ -33,7 +34,15 @@ class FakeAgent {
     script.close();
     ::chmod(path_.c_str(), 0755);
   }
-  ~FakeAgent() { std::filesystem::remove_all(dir_); }
+  // A killed shell's `mv` may still be renaming in its folder (a grandchild the agent
+  // processes do not reap): clean up without throwing, again until the folder is gone.
+  ~FakeAgent() {
+    std::error_code error;
+    for (int i = 0; i < 100 && std::filesystem::exists(dir_); ++i) {
+      std::filesystem::remove_all(dir_, error);
+      if (std::filesystem::exists(dir_)) std::this_thread::sleep_for(milliseconds(10));
+    }
+  }
   const std::string& path() const { return path_; }
   // The arguments rover `rover`'s process was given, once it wrote them (empty after 20 s).
   std::string ArgumentsOf(const std::string& rover) const {
