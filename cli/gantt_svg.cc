@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "agents/activity_catalog.h"
 #include "core/robot_problem.h"
 #include "core/validator.h"
 
@@ -414,21 +415,36 @@ std::string MakeGanttSvg(const core::RobotProblem& problem, const core::RobotMod
 }
 
 std::optional<RoverRun> MakeRoverRun(const core::RobotProblem& problem, int rover, const proto::AgentReport& report) {
+  // The jobs the agent holds now, then those it finished before it was resumed (a
+  // rover that took over jobs reports its earlier activities too, under their names).
   std::vector<int> jobs;
-  for (const std::string& name : report.jobs()) {
+  auto add_job = [&](const std::string& name) {
     for (size_t j = 0; j < problem.jobs.size(); ++j) {
-      if (problem.jobs[j].name == name) jobs.push_back(static_cast<int>(j));
+      if (problem.jobs[j].name == name && std::find(jobs.begin(), jobs.end(), static_cast<int>(j)) == jobs.end()) {
+        jobs.push_back(static_cast<int>(j));
+      }
     }
-  }
+  };
+  for (const std::string& name : report.jobs()) add_job(name);
+  for (const proto::ActivityReport& a : report.activities()) add_job(a.activity().job());
   if (jobs.empty()) return std::nullopt;
   core::StatusOr<core::RobotProblem> own = core::MakeRoverProblem(problem, rover, jobs);
   if (!own.ok()) return std::nullopt;
   core::StatusOr<core::RobotModel> robot = core::CompileRobotProblem(*own);
-  if (!robot.ok() || robot->activities.size() != static_cast<size_t>(report.activities_size())) return std::nullopt;
-  RoverRun run{std::move(own).value(), std::move(robot).value(), {}, {}};
-  for (const proto::ActivityReport& a : report.activities()) {
-    run.planned.start.push_back(a.planned_start());
-    run.executed.start.push_back(a.actual_start() >= 0 ? a.actual_start() : a.scheduled_start());
+  if (!robot.ok()) return std::nullopt;
+  RoverRun run{std::move(own).value(), std::move(robot).value(), {}, {}, {}};
+  const agents::ActivityCatalog catalog(run.problem, run.robot);
+  const size_t n = run.robot.activities.size();
+  run.planned.start.assign(n, -1);
+  run.executed.start.assign(n, -1);
+  run.reported.assign(n, -1);
+  for (int k = 0; k < report.activities_size(); ++k) {
+    const proto::ActivityReport& a = report.activities(k);
+    const std::optional<ActivityId> id = catalog.Find(a.activity());
+    if (!id) return std::nullopt;
+    run.reported[static_cast<size_t>(*id)] = k;
+    run.planned.start[static_cast<size_t>(*id)] = a.planned_start();
+    run.executed.start[static_cast<size_t>(*id)] = a.actual_start() >= 0 ? a.actual_start() : a.scheduled_start();
   }
   run.planned.makespan = core::CalcMakespan(run.robot.model, run.planned.start);
   run.executed.makespan = core::CalcMakespan(run.robot.model, run.executed.start);

@@ -9,6 +9,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/model.h"
 #include "core/robot_model.h"
@@ -25,10 +26,15 @@ struct RoverRun {
   core::RobotModel robot;
   core::Schedule planned;
   core::Schedule executed;
+  /// Per activity of robot.model, its index in the agent's report; -1 for one the report
+  /// does not hold (of a job this rover took over part-done, or never reached); such an
+  /// activity has start -1 in both schedules and is not drawn.
+  std::vector<int> reported;
 };
 
 /// The RoverRun of rover `rover` (an index of `problem`'s rovers) from its agent's
-/// `report`; none when the report names no job or does not match the compiled model.
+/// `report`, its activities matched by ActivityRef; none when the report names no job or
+/// an activity the compiled model does not have.
 std::optional<RoverRun> MakeRoverRun(const core::RobotProblem& problem, int rover, const proto::AgentReport& report);
 
 /// The SVG document of `planned` (a schedule of `robot`, compiled from `problem`).

@@ -395,8 +395,14 @@ int RunMission(const RunFlags& flags) {
   const nlohmann::ordered_json report = MakeReport(**sim, result, runs, wall_s);
   WriteFile(out / "report.json", report.dump(2) + "\n");
   for (size_t r = 0; r < runs.size(); ++r) {
-    if (!runs[r]) continue;
     const std::string& rover = result.reports[r].rover();
+    if (!runs[r]) {
+      if (result.reports[r].activities_size() > 0) {
+        std::cerr << prefix << "no Gantt chart for rover " << rover
+                  << ": its report names an activity its jobs' compiled model does not have\n";
+      }
+      continue;
+    }
     const std::string name = runs.size() == 1 ? "gantt.svg" : "gantt-" + rover + ".svg";
     WriteFile(out / name, MakeGanttSvg(runs[r]->problem, runs[r]->robot, runs[r]->planned, &runs[r]->executed,
                                        scenario->name() + ": planned (faded) and executed, rover " + rover));
@@ -446,7 +452,8 @@ int RunMission(const RunFlags& flags) {
                 static_cast<long long>(result.end_time), wall_s,
                 wall_s > 0 ? static_cast<double>(result.end_time) / wall_s : 0.0);
   std::cout << line;
-  std::cout << "out: " << out.string() << " (trace.pb, report.json, gantt.svg, path.svg, viewer.html)\n";
+  std::cout << "out: " << out.string() << " (trace.pb, report.json, "
+            << (runs.size() == 1 ? "gantt.svg" : "gantt-<rover>.svg") << ", path.svg, viewer.html)\n";
   std::cout << "trace-hash: " << result.trace_hash << "\n";
   if (wall_stopped) {
     char stopped[200];

@@ -429,10 +429,11 @@ ordered_json MakeViewerData(const coordinator::Simulation& sim, const coordinato
       const std::optional<RoverRun> run = MakeRoverRun(problem, static_cast<int>(r), report);
       if (!run) continue;
       ordered_json activities = ordered_json::array();
-      for (int a = 0; a < report.activities_size(); ++a) {
-        const proto::ActivityReport& act = report.activities(a);
-        ordered_json entry = ActivityJson(run->problem, run->robot, static_cast<core::ActivityId>(a),
-                                          run->planned.start[static_cast<size_t>(a)]);
+      for (size_t a = 0; a < run->reported.size(); ++a) {
+        if (run->reported[a] < 0) continue;
+        const proto::ActivityReport& act = report.activities(run->reported[a]);
+        ordered_json entry =
+            ActivityJson(run->problem, run->robot, static_cast<core::ActivityId>(a), run->planned.start[a]);
         entry["actual_start"] = act.actual_start() >= 0 ? ordered_json(act.actual_start()) : ordered_json();
         entry["actual_end"] = act.actual_end() >= 0 ? ordered_json(act.actual_end()) : ordered_json();
         activities.push_back(std::move(entry));
