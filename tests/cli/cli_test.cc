@@ -303,6 +303,29 @@ TEST(CliView, WritesTheViewerOfARun) {
             "roverloop view: cannot write '/nonexistent/v.html': check that its folder exists and is writable\n");
 }
 
+// Rovers disabled one after another hand their jobs on, part-done: every rover still
+// gets its Gantt chart, the taker's drawing what it ran of the jobs it took over.
+TEST(CliRunOutput, EveryRoverGetsAGanttAfterRoversAreDisabled) {
+  const fs::path out = TempDir("gantt_disabled");
+  const std::string scenario = (out / "fleet.textproto").string();
+  const Outcome generated = RunRoverloop({"generate", "--family", "shared", "--rovers", "4", "--jobs", "16",
+                                          "--facilities", "2", "--battery", "tight", "--seed", "2"});
+  ASSERT_EQ(generated.exit_code, 0) << generated.err;
+  std::ofstream(scenario) << generated.out;
+  std::ofstream(out / "events.textproto") << "random_events { rover_disabled_rate: 0.0005 }\n";
+  const Outcome run = RunRoverloop({"run", scenario, "--seed", "2", "--events", (out / "events.textproto").string(),
+                                    "--out", (out / "run").string()});
+  // Items on board the disabled rovers are lost: the mission is not completed (exit 2).
+  ASSERT_EQ(run.exit_code, 2) << run.err;
+  ASSERT_NE(run.out.find("rovers disabled 3"), std::string::npos) << run.out;
+  EXPECT_EQ(run.err.find("no Gantt chart"), std::string::npos) << run.err;
+  for (const char* rover : {"r1", "r2", "r3", "r4"}) {
+    const std::string svg = ReadAll(out / "run" / ("gantt-" + std::string(rover) + ".svg"));
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << rover;
+    EXPECT_NE(svg.find("<rect"), std::string::npos) << rover << ": no bar drawn";
+  }
+}
+
 // --- JSON output -----------------------------------------------------------------
 
 TEST(CliJson, SolveJobShop) {
