@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "core/check.h"
 
@@ -20,6 +23,80 @@ std::string FormatSeconds(double seconds) {
 
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Which solver precedences are recharge waits, told apart by their shape: ESTA levels a
+// reservoir (CollectReservoir) with `t(k) - t(base) >= lag`, lag > 0, from the origin or
+// a consumption to a consumption k. Orderings of the transition resource (the arm)
+// also run from an end to a start of its activities, with the setup as lag; one with a
+// different lag is a wait. Capacity orderings have lag 0.
+class RechargeWaits {
+ public:
+  explicit RechargeWaits(const Model& model)
+      : model_(&model), consumes_(static_cast<size_t>(model.num_points()), 0) {
+    arm_of_.assign(model.activities.size(), {-1, -1});
+    for (const Reservoir& r : model.reservoirs) {
+      for (const ReservoirConsumption& c : r.consumptions) consumes_[static_cast<size_t>(c.at)] = 1;
+      if (r.transition_resource < 0) continue;
+      const UnaryResource& u = model.unary_resources[static_cast<size_t>(r.transition_resource)];
+      for (size_t i = 0; i < u.activities.size(); ++i) {
+        consumes_[static_cast<size_t>(EndOf(u.activities[i]))] = 1;
+        arm_of_[static_cast<size_t>(u.activities[i])] = {r.transition_resource, static_cast<int>(i)};
+      }
+    }
+  }
+  bool any() const { return !model_->reservoirs.empty(); }
+  bool IsWait(const Precedence& p) const {
+    if (p.lag <= 0 || !consumes_[static_cast<size_t>(p.to)]) return false;
+    if (p.from != kOrigin && !consumes_[static_cast<size_t>(p.from)]) return false;
+    if (p.from == kOrigin || IsStart(p.from) || !IsStart(p.to)) return true;
+    const auto [rx, ix] = arm_of_[static_cast<size_t>(ActivityOf(p.from))];
+    const auto [ry, iy] = arm_of_[static_cast<size_t>(ActivityOf(p.to))];
+    if (rx < 0 || rx != ry) return true;
+    const UnaryResource& u = model_->unary_resources[static_cast<size_t>(rx)];
+    const Time setup = u.has_setups() ? u.setup_matrix[static_cast<size_t>(u.setup_class[static_cast<size_t>(ix)])]
+                                                       [static_cast<size_t>(u.setup_class[static_cast<size_t>(iy)])]
+                                      : 0;
+    return p.lag != setup;
+  }
+
+ private:
+  const Model* model_;
+  std::vector<uint8_t> consumes_;
+  std::vector<std::pair<int, int>> arm_of_;  // activity -> (transition resource, index), or -1
+};
+
+// The precedences one relaxation round retracts: each solver precedence on the critical
+// path with probability p. A recharge wait on it is always retracted (ESTA derives it
+// again from the order it then finds, so a stale wait never outlives its order), and
+// the orderings it spans, posted between its base and its consumption, become
+// candidates too: the wait holds the path up in their place, so the critical path
+// never walks through them, yet they are what decides how much must be recharged.
+std::vector<int> DrawRelaxation(const PartialOrderSchedule& pos, const RechargeWaits& waits, double p,
+                                Prng& prng) {
+  std::vector<int> retract;
+  const std::vector<int> critical = pos.CriticalPosted(prng);
+  std::vector<uint8_t> chosen(static_cast<size_t>(pos.num_posted()), 0);
+  auto take = [&](int i) {
+    if (!chosen[static_cast<size_t>(i)]) retract.push_back(i);
+    chosen[static_cast<size_t>(i)] = 1;
+  };
+  for (int i : critical) {
+    const Precedence& wait = pos.posted(i);
+    if (!waits.any() || !waits.IsWait(wait)) {
+      if (prng.Bernoulli(p)) take(i);
+      continue;
+    }
+    take(i);
+    const Time from = pos.lb(wait.from);
+    const Time to = pos.lb(wait.to);
+    for (int k = 0; k < pos.num_posted(); ++k) {
+      const Precedence& q = pos.posted(k);
+      if (chosen[static_cast<size_t>(k)] || pos.lb(q.from) < from || pos.lb(q.to) > to) continue;
+      if (!waits.IsWait(q) && prng.Bernoulli(p)) take(k);
+    }
+  }
+  return retract;
 }
 
 }  // namespace
@@ -133,6 +210,7 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
   };
   ROVERLOOP_CHECK(current.TightenHorizon(deadline(result.schedule.makespan)));
   PartialOrderSchedule accepted = current;
+  const RechargeWaits waits(model);
   int64_t fails = 0;
   while (fails < options.max_fail && result.iterations < options.max_iterations &&
          result.schedule.makespan > result.lower_bound) {
@@ -141,10 +219,17 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
       break;
     }
     ++result.iterations;
+    // Critical-path relaxations; when they draw nothing, a wide one (IflatOptions).
+    size_t retracted = 0;
     for (int round = 0; round < options.relax_rounds; ++round) {
+      const std::vector<int> retract = DrawRelaxation(current, waits, options.relax_probability, prng);
+      retracted += retract.size();
+      current.Retract(retract);
+    }
+    if (retracted == 0) {
       std::vector<int> retract;
-      for (int i : current.CriticalPosted(prng)) {
-        if (prng.Bernoulli(options.relax_probability)) retract.push_back(i);
+      for (int i = 0; i < current.num_posted(); ++i) {
+        if (prng.Bernoulli(options.wide_relax_probability)) retract.push_back(i);
       }
       current.Retract(retract);
     }

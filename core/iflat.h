@@ -20,6 +20,13 @@ struct IflatOptions {
   /// Relaxations (each on the then-current critical path) before each flattening, as
   /// in Michel & Van Hentenryck's IRelax.
   int relax_rounds = 2;
+  /// An iteration whose critical-path rounds retract nothing retracts instead each
+  /// solver precedence, anywhere, with this probability: flattening the same partial
+  /// order again gives the same schedule, a wasted iteration, and the critical path
+  /// alone misses orderings that decide the makespan elsewhere. On the fifty tiny robot
+  /// instances (tests/core/robot_exact_test.cc) this takes the mean gap to the optimum
+  /// from 6.53% (worst 39.3%) to 1.22% (worst 10.0%) at seed 7.
+  double wide_relax_probability = 0.3;
   /// Stop after this many iterations in a row without a better makespan.
   int64_t max_fail = 5000;
   /// Deterministic work limit: at most this many iterations in all.

@@ -329,7 +329,7 @@ TEST(CliView, WritesTheViewerOfARun) {
   EXPECT_EQ(written.find("/*ROVERLOOP_"), std::string::npos) << "a placeholder left in the page";
   const Outcome view = RunRoverloop({"view", (out / "trace.pb").string(), "--out", (out / "again.html").string()});
   EXPECT_EQ(view.exit_code, 0) << view.err;
-  EXPECT_EQ(view.out, "wrote " + (out / "again.html").string() + " (lab-single, 463 records)\n");
+  EXPECT_EQ(view.out, "wrote " + (out / "again.html").string() + " (lab-single, 459 records)\n");
   EXPECT_EQ(ReadAll(out / "again.html"), written);
   const Outcome nowhere = RunRoverloop({"view", (out / "trace.pb").string(), "--out", "/nonexistent/v.html"});
   EXPECT_EQ(nowhere.exit_code, 1);

@@ -57,7 +57,7 @@ TEST(Distributed, AgentProcessesGiveTheInProcessTraceHash) {
   ASSERT_TRUE(d.processes);
   const RunResult result = d.sim->Run(nullptr, *d.server);
   EXPECT_TRUE(result.completed) << result.failure;
-  EXPECT_EQ(result.trace_hash, "8ff6cbc744db324c");  // tests/coordinator/trace_hash_test.cc
+  EXPECT_EQ(result.trace_hash, "920d841e2b51b327");  // tests/coordinator/trace_hash_test.cc
   for (const AgentExit& exit : d.processes->WaitAll(std::chrono::seconds(20))) {
     EXPECT_TRUE(exit.exited && exit.exit_code == 0) << exit.Describe();
   }
@@ -75,7 +75,7 @@ TEST(Distributed, OneRoverOverTcpGivesTheStandaloneHash) {
   ASSERT_TRUE(d.processes);
   const RunResult result = d.sim->Run(nullptr, *d.server);
   EXPECT_TRUE(result.completed) << result.failure;
-  EXPECT_EQ(result.trace_hash, "ccc551b534892a34");  // tests/coordinator/trace_hash_test.cc
+  EXPECT_EQ(result.trace_hash, "f1ca7e7d32ca68f8");  // tests/coordinator/trace_hash_test.cc
 }
 
 // Kills rover r2's agent process once its rover has been observed past t = 600; the

@@ -193,7 +193,9 @@ std::vector<EventCase> EventCases() {
       {"DurationChange", {DurationChange(100, Ref("sample2", K::PROCESS, 1), 25),
                           DurationChange(0, Ref("sample3", K::LOAD, 0), 20)}},
       {"FacilityBreakdown", {Breakdown(200, "furnace", 250, 850), Breakdown(0, "centrifuge", 0, 400)}},
-      {"CapacityLoss", {CapacityLoss(400, 1, 400, 700), CapacityLoss(100, 2, 100, 200)}},
+      // Announced at 0: a loss announced at its start finds the rover carrying what the
+      // plan has on board then, which no repair can put down (the plan decides).
+      {"CapacityLoss", {CapacityLoss(0, 1, 400, 700), CapacityLoss(0, 2, 100, 200)}},
       {"EnergyLoss", {EnergyLoss(600, 150), EnergyLoss(2500, 100)}},
       {"AllFiveScripted",
        {Delay(0, Ref("sample1", K::LOAD, 0), 30), DurationChange(100, Ref("sample2", K::PROCESS, 1), 25),

@@ -35,20 +35,20 @@ std::string HashOf(const proto::Scenario& scenario, const proto::EventScript* sc
   return result.trace_hash;
 }
 
-TEST(TraceHash, LabSingle) { EXPECT_EQ(HashOf(Load("lab-single")), "ccc551b534892a34"); }
+TEST(TraceHash, LabSingle) { EXPECT_EQ(HashOf(Load("lab-single")), "f1ca7e7d32ca68f8"); }
 
 TEST(TraceHash, LabSingleWithItsEventsFile) {
   core::StatusOr<proto::EventScript> script =
       proto::LoadEventScriptFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto");
   ASSERT_TRUE(script.ok()) << script.status().message();
-  EXPECT_EQ(HashOf(Load("lab-single"), &*script), "233162d6e17b51f2");
+  EXPECT_EQ(HashOf(Load("lab-single"), &*script), "a13b64b184a430fe");
 }
 
 TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "5262b724722b1947"); }
 
-TEST(TraceHash, LunarOxygenFleet) { EXPECT_EQ(HashOf(Load("lunar-oxygen-fleet")), "7b1745885ad4427e"); }
+TEST(TraceHash, LunarOxygenFleet) { EXPECT_EQ(HashOf(Load("lunar-oxygen-fleet")), "da1ad3dc24271486"); }
 
-TEST(TraceHash, ThreeRoverGenerated) { EXPECT_EQ(HashOf(ThreeRovers()), "8ff6cbc744db324c"); }
+TEST(TraceHash, ThreeRoverGenerated) { EXPECT_EQ(HashOf(ThreeRovers()), "920d841e2b51b327"); }
 
 // Lockstep: agents working in parallel change nothing, whatever the thread count.
 TEST(TraceHash, SameOnAThreadPoolOfAnySize) {
@@ -56,8 +56,8 @@ TEST(TraceHash, SameOnAThreadPoolOfAnySize) {
       proto::LoadEventScriptFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto");
   ASSERT_TRUE(script.ok()) << script.status().message();
   for (int threads : {1, 2, 4}) {
-    EXPECT_EQ(HashOf(Load("lab-single"), &*script, threads), "233162d6e17b51f2") << threads << " threads";
-    EXPECT_EQ(HashOf(ThreeRovers(), nullptr, threads), "8ff6cbc744db324c") << threads << " threads";
+    EXPECT_EQ(HashOf(Load("lab-single"), &*script, threads), "a13b64b184a430fe") << threads << " threads";
+    EXPECT_EQ(HashOf(ThreeRovers(), nullptr, threads), "920d841e2b51b327") << threads << " threads";
   }
 }
 

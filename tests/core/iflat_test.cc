@@ -394,6 +394,23 @@ TEST(IflatSolve, DeadEndIsReported) {
             "network inconsistent");
 }
 
+// An iteration whose critical-path rounds draw nothing relaxes anywhere instead: with
+// no critical-path relaxation at all, the wide one alone still improves some of the
+// twenty job shops, and every schedule stays valid.
+TEST(IflatSolve, WideRelaxationImprovesWhenTheCriticalPathDrawsNothing) {
+  int improved = 0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const Model model = MakeJobShopModel(MakeRandomJobShop(seed, false));
+    IflatOptions options = FastOptions(seed);
+    options.relax_probability = 0.0;
+    const SolveResult result = SolveIflat(model, options);
+    ASSERT_TRUE(result.found);
+    EXPECT_TRUE(ValidateSchedule(model, result.schedule).valid);
+    if (result.schedule.makespan < result.first_makespan) ++improved;
+  }
+  EXPECT_GT(improved, 0);
+}
+
 // IflatOptions::esta may ask for a randomized ESTA (EstaOptions::randomization > 0):
 // SolveIflat hands its own generator to every pass.
 TEST(IflatSolve, RandomizedFlatteningIsAllowed) {
@@ -413,6 +430,7 @@ TEST(IflatSolve, NoRelaxationStopsAfterMaxFail) {
     const Model model = MakeJobShopModel(MakeRandomJobShop(seed, false));
     IflatOptions options = FastOptions(seed);
     options.relax_probability = 0.0;
+    options.wide_relax_probability = 0.0;
     const SolveResult result = SolveIflat(model, options);
     ASSERT_TRUE(result.found);
     EXPECT_EQ(result.schedule.makespan, result.first_makespan);

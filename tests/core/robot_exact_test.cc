@@ -2,7 +2,7 @@
 // problems: 2-3 jobs of 1-2 operations, 2 facilities, capacity 1-3, and a battery that
 // is ample (nothing consumes energy), loose (energy is consumed but never binds) or
 // tight (the rover must wait to recharge). Every optimum's schedule passes the
-// validator on the compiled model; a few optima are pinned; Solve and the robot lower
+// validator on the compiled model; all fifty optima are pinned; Solve and the robot lower
 // bound are checked against all fifty and the gap printed.
 
 #include <gtest/gtest.h>
@@ -117,11 +117,13 @@ RobotModel Compile(const RobotProblem& problem) {
   return std::move(compiled).value();
 }
 
-// Optima of the first nine instances (three of each battery kind), produced by the
-// exact reference and checked by the validator.
+// Optima of all fifty instances (seventeen ample, seventeen loose, sixteen tight),
+// produced by the exact reference and checked by the validator.
 TEST(RobotExact, PinnedOptimaOfTinyInstances) {
-  const Time pinned[] = {62, 58, 60, 56, 42, 54, 48, 39, 32};
-  for (int index = 0; index < 9; ++index) {
+  const Time pinned[50] = {62, 58, 60, 56, 42, 54, 48, 39, 32, 46, 61, 79, 41, 40, 69, 49, 40,
+                           42, 66, 53, 49, 47, 39, 42, 39, 33, 51, 67, 27, 58, 35, 31, 61, 47,
+                           48, 24, 39, 85, 60, 39, 34, 43, 33, 50, 32, 44, 71, 55, 52, 35};
+  for (int index = 0; index < 50; ++index) {
     const TinyInstance tiny = MakeTinyInstance(index);
     SCOPED_TRACE(tiny.problem.name + " " + BatteryKindName(tiny.battery) + " C=" + std::to_string(tiny.capacity));
     const RobotModel robot = Compile(tiny.problem);
@@ -147,8 +149,9 @@ TEST(RobotExact, TightBatteryIsNeverBetterThanAmple) {
   }
 }
 
-// Solve on the fifty instances: every schedule valid and at or above the exact optimum;
-// the gap (mean and worst, by battery kind) is printed for the issue's figures.
+// Solve on the fifty instances: every schedule valid and at or above the exact optimum,
+// within issue 9's target (mean gap at most 2%, none above 10%); the gap (mean and
+// worst, by battery kind) is printed for the issue's figures.
 TEST(RobotExact, SolveAgainstTheExactOptimumOnFiftyTinyInstances) {
   double sum[3] = {0, 0, 0}, worst[3] = {0, 0, 0};
   int count[3] = {0, 0, 0};
@@ -184,6 +187,9 @@ TEST(RobotExact, SolveAgainstTheExactOptimumOnFiftyTinyInstances) {
     all_worst = std::max(all_worst, worst[k]);
   }
   std::printf("gap to the exact optimum, all 50: mean %.2f%%, worst %.2f%%\n", all_sum / 50, all_worst);
+  // Issue 9's target: a mean gap of at most 2%, none above 10%.
+  EXPECT_LE(all_sum / 50, 2.0);
+  EXPECT_LE(all_worst, 10.0);
   std::printf("robot lower bound / exact optimum, mean over 50: %.3f\n", bound_sum / 50);
 }
 
