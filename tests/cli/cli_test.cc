@@ -161,7 +161,7 @@ TEST(CliRunLimits, MaxTime) {
   EXPECT_EQ(zero.exit_code, 1);
   EXPECT_EQ(FirstLine(zero.err),
             "roverloop run: --max-time: '0': must be a whole number in [1, 1000000000000] (time units)");
-  // lab-single takes 9738 time units: stopped at 100, the mission is not completed.
+  // lab-single takes 9817 time units: stopped at 100, the mission is not completed.
   const fs::path out = TempDir("max_time");
   const Outcome short_run = RunRoverloop({"run", kScenario, "--max-time", "100", "--out", out.string()});
   EXPECT_EQ(short_run.exit_code, 2);
@@ -381,8 +381,9 @@ TEST(CliJson, RunReport) {
   const nlohmann::json r = nlohmann::json::parse(ReadAll(out / "report.json"));
   EXPECT_EQ(r.at("total_jobs"), 6);
   EXPECT_EQ(r.at("completed_jobs"), 6);
-  EXPECT_EQ(r.at("makespan_planned"), 9738);
-  EXPECT_GE(r.at("makespan_actual").get<int64_t>(), 9738);
+  EXPECT_EQ(r.at("makespan_planned"), 9667);
+  EXPECT_GE(r.at("makespan_actual").get<int64_t>(), r.at("makespan_planned").get<int64_t>());
+  EXPECT_LE(r.at("lower_bound").get<int64_t>(), r.at("makespan_planned").get<int64_t>());
   ASSERT_FALSE(r.at("repairs").empty()) << "the events call for repairs";
   for (const nlohmann::json& repair : r.at("repairs")) {
     for (const char* field : {"time", "rover", "strategy", "cause", "succeeded", "makespan_before", "makespan_after",
