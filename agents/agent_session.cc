@@ -101,7 +101,7 @@ proto::Envelope AgentSession::Plan(const proto::PlanRequest& request) {
   if (!created.ok()) return refuse(created.status().message());
   agent_ = std::move(created).value();
   agent_->HoldReservations({request.reservations().begin(), request.reservations().end()});
-  if (core::Status planned = agent_->Plan(); !planned.ok()) {
+  if (core::Status planned = agent_->Plan({request.hint().begin(), request.hint().end()}); !planned.ok()) {
     agent_.reset();
     return refuse(planned.message());
   }
@@ -202,10 +202,22 @@ proto::Envelope AgentSession::Award(const proto::Award& award) {
   return answer;
 }
 
-proto::Envelope AgentSession::PlanReplyOf() const {
+std::vector<proto::FacilityReservation> AgentSession::CalcReservations() const {
+  std::vector<proto::FacilityReservation> out;
+  if (agent_ == nullptr) return out;
+  out = agent_->CalcReservations();
+  for (proto::FacilityReservation& r : out) {
+    r.set_from(offset_ + r.from());
+    r.set_to(offset_ + r.to());
+  }
+  return out;
+}
+
+proto::Envelope AgentSession::PlanReplyOf() {
   proto::Envelope answer;
   proto::PlanReply* reply = answer.mutable_plan_reply();
   reply->set_ok(true);
+  published_ = CalcReservations();
   if (agent_ == nullptr) return answer;
   reply->set_makespan(offset_ + agent_->planned_makespan());
   for (const ActivityExecution& a : agent_->report().activities) {
@@ -214,11 +226,7 @@ proto::Envelope AgentSession::PlanReplyOf() const {
     planned->set_start(offset_ + a.planned_start);
     planned->set_end(offset_ + a.planned_end);
   }
-  for (proto::FacilityReservation& r : agent_->CalcReservations()) {
-    r.set_from(offset_ + r.from());
-    r.set_to(offset_ + r.to());
-    *reply->add_reservations() = std::move(r);
-  }
+  for (const proto::FacilityReservation& r : published_) *reply->add_reservations() = r;
   return answer;
 }
 
@@ -292,6 +300,11 @@ proto::Envelope AgentSession::Cycle(const proto::Observation& observation) {
   seen.set_time(observation.time() - offset_);
   for (proto::ActionReport& report : *seen.mutable_reports()) report.set_time(Shift(report.time(), -offset_));
   for (proto::Event& e : *seen.mutable_events()) ShiftEvent(e, -offset_);
+  for (proto::FacilityReservation& r : *seen.mutable_reservations()->mutable_reservations()) {
+    r.set_from(r.from() - offset_);
+    r.set_to(r.to() - offset_);
+  }
+  if (!observation.has_reservations()) seen.clear_reservations();
   if (!pending_events_.empty()) {
     google::protobuf::RepeatedPtrField<proto::Event> events;
     for (proto::Event& e : pending_events_) *events.Add() = std::move(e);
@@ -315,6 +328,18 @@ proto::Envelope AgentSession::Cycle(const proto::Observation& observation) {
   reply->set_failed(agent_->failed());
   reply->set_failure(agent_->failure());
   if (const core::Time wake = agent_->CalcNextWake(seen.time()); wake >= 0) reply->set_next_start(wake + offset_);
+  // The plan's reservations changed: published again (a lone rover has nobody to tell).
+  if (problem_.rovers.size() > 1) {
+    std::vector<proto::FacilityReservation> now = CalcReservations();
+    auto same = [](const proto::FacilityReservation& a, const proto::FacilityReservation& b) {
+      return a.SerializeAsString() == b.SerializeAsString();
+    };
+    if (!std::equal(now.begin(), now.end(), published_.begin(), published_.end(), same)) {
+      published_ = std::move(now);
+      proto::ReservationUpdate* update = reply->mutable_reservations();
+      for (const proto::FacilityReservation& r : published_) *update->add_reservations() = r;
+    }
+  }
   return answer;
 }
 

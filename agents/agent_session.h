@@ -4,6 +4,9 @@
 /// socket), the session answers each request with exactly one envelope:
 ///   PlanRequest -> PlanReply, Observation -> AgentReply, ReportRequest -> AgentReport,
 ///   BidRequest -> BidReply, Award -> AwardReply (the goal auction, auction_plan.h).
+/// After a cycle that changed the plan's facility reservations, the AgentReply carries
+/// them all, published again (fleets only); an Observation may carry the others'
+/// reservations to hold from now on (RoverAgent::HoldReservations).
 /// A PlanRequest with a time or a history resumes the mission from the state it gives
 /// (mission_resume.h), replacing any agent the session had.
 /// Anything else, or a request that does not fit (an observation for another rover,
@@ -45,7 +48,9 @@ class AgentSession {
   proto::Envelope Cycle(const proto::Observation& observation);
   proto::Envelope Report() const;
   proto::Envelope Resume(const proto::PlanRequest& request);
-  proto::Envelope PlanReplyOf() const;
+  proto::Envelope PlanReplyOf();
+  /// The agent's reservations in the link's time.
+  std::vector<proto::FacilityReservation> CalcReservations() const;
   proto::Envelope Bid(const proto::BidRequest& request);
   proto::Envelope Award(const proto::Award& award);
   /// The job named `name`, or -1.
@@ -68,6 +73,9 @@ class AgentSession {
   core::Time last_time_ = 0;
   // Events to hand the resumed agent with its first observation.
   std::vector<proto::Event> pending_events_;
+  // The reservations last published (PlanReply or AgentReply), in the link's time;
+  // with more than one rover a cycle that changes them publishes them again.
+  std::vector<proto::FacilityReservation> published_;
   // No job left to do (a resume found every job delivered).
   bool idle_ = false;
   // What earlier agents of this session did (before a resume), for the final report.

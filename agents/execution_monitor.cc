@@ -181,6 +181,14 @@ void ExecutionMonitor::AddReservation(int facility, Time from, Time to, std::str
   ghosts_.push_back({GhostActivity::Kind::kReservation, facility, from, std::max(from, to), 0, 0, std::move(name)});
 }
 
+void ExecutionMonitor::MoveReservation(size_t ghost, Time from, Time to, std::string name) {
+  GhostActivity& g = ghosts_[ghost];
+  if (g.kind != GhostActivity::Kind::kReservation) return;
+  g.from = from;
+  g.to = std::max(from, to);
+  g.name = std::move(name);
+}
+
 void ExecutionMonitor::SplitEnergyGhost(size_t ghost, int64_t deficit, Time recharged) {
   GhostActivity& g = ghosts_[ghost];
   if (g.kind != GhostActivity::Kind::kEnergy || deficit <= 0) return;

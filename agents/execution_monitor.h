@@ -109,6 +109,9 @@ class ExecutionMonitor {
   /// ghost; the ghosts keep their indices, so a reservation that changes keeps its
   /// ghost, made empty when withdrawn).
   void AddReservation(int facility, core::Time from, core::Time to, std::string name);
+  /// Moves reservation ghost `ghost` (an index into ghosts()) to [from, to) (empty:
+  /// withdrawn) and renames it.
+  void MoveReservation(size_t ghost, core::Time from, core::Time to, std::string name);
 
   /// Splits energy ghost `ghost` (an index into ghosts()): `deficit` (0 < deficit <=
   /// amount) of it is consumed at `recharged` (>= its time) instead, and no arm

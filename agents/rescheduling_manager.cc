@@ -7,6 +7,7 @@
 #include "core/esta.h"
 #include "core/random.h"
 #include "core/solver.h"
+#include "core/validator.h"
 
 namespace roverloop::agents {
 namespace {
@@ -37,16 +38,18 @@ Time ReschedulingManager::CalcMissionMakespan(const core::Schedule& schedule) co
   return makespan;
 }
 
-core::Status ReschedulingManager::Plan(const core::Model& model) {
+core::Status ReschedulingManager::Plan(const core::Model& model, const core::Schedule* hint) {
   core::SolverOptions solver;
   solver.seed = options_.seed;
   solver.local_search = false;
   solver.iflat.max_fail = options_.plan_max_fail;
   solver.iflat.max_iterations = options_.plan_max_iterations;
   const core::SolveResult result = core::Solve(model, solver);
-  if (!result.found) return core::Status::Error("no initial plan: " + result.message);
-  schedule_ = result.schedule;
   durations_ = DurationsOf(model);
+  const bool take_hint = hint != nullptr && core::ValidateSchedule(model, *hint).valid &&
+                         (!result.found || CalcMissionMakespan(*hint) <= CalcMissionMakespan(result.schedule));
+  if (!result.found && !take_hint) return core::Status::Error("no initial plan: " + result.message);
+  schedule_ = take_hint ? *hint : result.schedule;
   kept_ = MakeChainPrecedences(model, schedule_);
   return core::Status();
 }

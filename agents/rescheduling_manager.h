@@ -74,7 +74,10 @@ class ReschedulingManager {
 
   /// Makes the initial schedule of `model` with core::Solve. Error when no schedule is
   /// found, with the solver's reason.
-  core::Status Plan(const core::Model& model);
+  /// With `hint` (a schedule of `model`, e.g. the rover's part of a joint plan), the
+  /// hint is kept instead when the validator accepts it and its mission makespan is no
+  /// more than the solver's (or the solver found none).
+  core::Status Plan(const core::Model& model, const core::Schedule* hint = nullptr);
 
   /// Propagates a changed `model` through the kept precedences. Returns true and takes
   /// the new earliest-start schedule when it has no resource conflict; false (schedule

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "core/random.h"
@@ -49,6 +50,7 @@ RoverAgent::RoverAgent(AgentOptions options, int rover, std::vector<int> jobs,
       problem_(std::move(problem)),
       robot_(std::move(robot)) {
   model_ = robot_.model;
+  mission_horizon_ = robot_.model.horizon;
   catalog_ = std::make_unique<ActivityCatalog>(problem_, robot_);
   monitor_ = std::make_unique<ExecutionMonitor>(*catalog_, rover_name_);
   ReschedulingOptions manager = options_;
@@ -60,8 +62,7 @@ RoverAgent::RoverAgent(AgentOptions options, int rover, std::vector<int> jobs,
   dispatcher_ = std::make_unique<Dispatcher>(*catalog_, *monitor_, rover_name_);
 }
 
-void RoverAgent::HoldReservations(const std::vector<proto::FacilityReservation>& others, Time shift) {
-  if (planned_) return;
+bool RoverAgent::HoldReservations(const std::vector<proto::FacilityReservation>& others, Time shift) {
   // Per facility, the union of the intervals: one rover's items queued at a facility
   // hold it over overlapping intervals, and two fixed ghosts that overlap could never
   // be ordered on it.
@@ -83,20 +84,42 @@ void RoverAgent::HoldReservations(const std::vector<proto::FacilityReservation>&
         merged.push_back(interval);
       }
     }
-    const std::string& name = problem_.facilities[static_cast<size_t>(facility)].name;
-    for (const auto& [from, to] : merged) {
-      monitor_->AddReservation(facility, from, to,
-                               "reservation of " + name + " over [" + std::to_string(from) + ", " + std::to_string(to) +
-                                   ") by another rover");
+    intervals = std::move(merged);
+  }
+  // The facility's ghosts in order take its intervals in order; the rest are withdrawn.
+  bool changed = false;
+  std::map<int, size_t> used;
+  auto name_of = [&](int facility, Time from, Time to) {
+    return "reservation of " + problem_.facilities[static_cast<size_t>(facility)].name + " over [" +
+           std::to_string(from) + ", " + std::to_string(to) + ") by another rover";
+  };
+  for (size_t g = 0; g < monitor_->ghosts().size(); ++g) {
+    const GhostActivity& ghost = monitor_->ghosts()[g];
+    if (ghost.kind != GhostActivity::Kind::kReservation) continue;
+    const std::vector<std::pair<Time, Time>>& intervals = held[ghost.facility];
+    const size_t k = used[ghost.facility]++;
+    const std::pair<Time, Time> now = k < intervals.size() ? intervals[k] : std::pair<Time, Time>{0, 0};
+    if (ghost.from == now.first && ghost.to == now.second) continue;
+    monitor_->MoveReservation(g, now.first, now.second,
+                              k < intervals.size() ? name_of(ghost.facility, now.first, now.second)
+                                                   : "withdrawn reservation");
+    changed = true;
+  }
+  for (const auto& [facility, intervals] : held) {
+    for (size_t k = used[facility]; k < intervals.size(); ++k) {
+      monitor_->AddReservation(facility, intervals[k].first, intervals[k].second,
+                               name_of(facility, intervals[k].first, intervals[k].second));
+      changed = true;
     }
   }
-  if (monitor_->ghosts().empty()) return;
+  if (!changed) return false;
   // The mission may have to wait for every reservation: its horizon runs on past the
   // last one by what it needs alone (ghosts are clipped to the horizon).
   Time last = 0;
   for (const GhostActivity& ghost : monitor_->ghosts()) last = std::max(last, ghost.to);
-  robot_.model.horizon = last + robot_.model.horizon;
-  model_ = monitor_->MakeModel(0, -1);
+  robot_.model.horizon = std::max(robot_.model.horizon, last + mission_horizon_);
+  if (!planned_) model_ = monitor_->MakeModel(0, -1);
+  return true;
 }
 
 std::vector<proto::FacilityReservation> RoverAgent::CalcReservations() const {
@@ -122,9 +145,28 @@ std::vector<proto::FacilityReservation> RoverAgent::CalcReservations() const {
   return out;
 }
 
-core::Status RoverAgent::Plan() {
+core::Status RoverAgent::Plan(const std::vector<proto::PlannedActivity>& hint) {
   if (planned_) return core::Status::Error("Plan() was already called: the agent plans once");
-  core::Status planned = manager_->Plan(model_);
+  // The hint as a schedule of model_: the ghosts where they are fixed.
+  std::optional<core::Schedule> hinted;
+  if (!hint.empty()) {
+    hinted.emplace();
+    hinted->start.assign(model_.activities.size(), -1);
+    for (const proto::PlannedActivity& planned : hint) {
+      const std::optional<core::ActivityId> a = catalog_->Find(planned.activity());
+      if (a) hinted->start[static_cast<size_t>(*a)] = planned.start();
+    }
+    for (size_t g = 0; g < monitor_->ghosts().size(); ++g) {
+      hinted->start[static_cast<size_t>(catalog_->num_activities()) + g] =
+          std::min(monitor_->ghosts()[g].from, model_.horizon);
+    }
+    if (std::find(hinted->start.begin(), hinted->start.end(), -1) != hinted->start.end()) {
+      hinted.reset();
+    } else {
+      hinted->makespan = core::CalcMakespan(model_, hinted->start);
+    }
+  }
+  core::Status planned = manager_->Plan(model_, hinted ? &*hinted : nullptr);
   if (!planned.ok()) return planned;
   planned_ = true;
   const core::Schedule& schedule = manager_->schedule();
@@ -291,8 +333,14 @@ std::vector<proto::Command> RoverAgent::Cycle(const proto::Observation& observat
   const Time now = observation.time();
   last_time_ = now;
   for (const proto::Event& event : observation.events()) report_.events.push_back(event);
+  // Other rovers' reservations changed: a deviation like any other (a repair when
+  // the schedule now conflicts with them).
+  const bool moved = observation.has_reservations() &&
+                     HoldReservations({observation.reservations().reservations().begin(),
+                                       observation.reservations().reservations().end()});
   const size_t ghosts_before = monitor_->ghosts().size();
-  const SenseResult sensed = monitor_->Sense(observation, model_, schedule());
+  SenseResult sensed = monitor_->Sense(observation, model_, schedule());
+  if (moved) sensed.deviations.push_back("the other rovers' facility reservations changed");
   BoundEnergyGhosts(ghosts_before, now);
   UpdateActuals();
   if (!sensed.events.empty() || !sensed.deviations.empty()) {

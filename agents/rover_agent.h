@@ -23,6 +23,7 @@
 #include "core/robot_model.h"
 #include "core/robot_problem.h"
 #include "core/status.h"
+#include "proto/link.pb.h"
 #include "proto/spa.pb.h"
 
 namespace roverloop::agents {
@@ -50,21 +51,29 @@ class RoverAgent {
   RoverAgent& operator=(const RoverAgent&) = delete;
 
   /// Holds the other rovers' facility reservations (DESIGN.md, "Shared facilities") as
-  /// fixed ghosts on the agent's copy of each facility (ExecutionMonitor::AddReservation):
-  /// call before Plan(). `shift` is added to their times (a resumed agent's clock).
+  /// fixed ghosts on the agent's copy of each facility (ExecutionMonitor::AddReservation),
+  /// replacing those it held: the ghosts of a facility keep their indices, moved to the
+  /// new intervals, and withdrawn ones are made empty. Before Plan() they shape the
+  /// plan; after it, the next Cycle() propagates them (and repairs when they conflict
+  /// with the schedule). `shift` is added to their times (a resumed agent's clock).
   /// Reservations of this rover, of unknown facilities or over by time 0 are skipped.
-  void HoldReservations(const std::vector<proto::FacilityReservation>& others, core::Time shift = 0);
+  /// Returns true when a ghost changed.
+  bool HoldReservations(const std::vector<proto::FacilityReservation>& others, core::Time shift = 0);
 
-  /// Makes the initial schedule with core::Solve. Errors: a second call, or no schedule
-  /// (the solver's reason).
-  core::Status Plan();
+  /// Makes the initial schedule with core::Solve; `hint` (planned starts of the
+  /// mission's activities, e.g. the rover's part of a joint plan) is kept instead when
+  /// it covers every activity, satisfies the model and is no longer
+  /// (ReschedulingManager::Plan). Errors: a second call, or no schedule (the solver's
+  /// reason).
+  core::Status Plan(const std::vector<proto::PlannedActivity>& hint = {});
 
   /// This rover's facility reservations under the current schedule: per process, from
   /// the end of the unload that brings the item to the end of the process (the time
   /// the item holds the facility), in activity order.
   std::vector<proto::FacilityReservation> CalcReservations() const;
 
-  /// One execution cycle at `observation.time()`: sense, repair if needed, act. Returns
+  /// One execution cycle at `observation.time()`: sense (the reservations it carries
+  /// too, see HoldReservations), repair if needed, act. Returns
   /// the commands to send (none once done or failed, or before a successful Plan()).
   /// Observations are expected in increasing time, one per cycle.
   std::vector<proto::Command> Cycle(const proto::Observation& observation);
@@ -142,6 +151,8 @@ class RoverAgent {
   std::unique_ptr<ReschedulingManager> manager_;
   ExecutionReport report_;
   bool planned_ = false;
+  /// The compiled model's horizon, before reservations extended it.
+  core::Time mission_horizon_ = 0;
   core::Time last_time_ = 0;
 };
 

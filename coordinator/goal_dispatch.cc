@@ -5,6 +5,8 @@
 #include <set>
 #include <tuple>
 
+#include "core/random.h"
+
 namespace roverloop::coordinator {
 
 std::string DispatchName(Dispatch dispatch) {
@@ -30,6 +32,51 @@ std::vector<std::vector<int>> DealRoundRobin(int jobs, int rovers) {
   if (rovers <= 0) return dealt;
   for (int j = 0; j < jobs; ++j) dealt[static_cast<size_t>(j % rovers)].push_back(j);
   return dealt;
+}
+
+core::StatusOr<CentralDeal> DealCentral(const core::RobotProblem& problem, uint64_t seed) {
+  core::FleetSolveOptions options;
+  options.seed = core::Prng::SeedFor(seed, "central");
+  options.items_wait_at_facilities = false;
+  core::StatusOr<core::FleetPlan> plan = core::SolveFleet(problem, options);
+  if (!plan.ok()) return core::Status::Error("the central dispatch found no joint plan: " + plan.status().message());
+  CentralDeal deal;
+  deal.jobs.resize(problem.rovers.size());
+  deal.reservations.resize(problem.rovers.size());
+  deal.plans.resize(problem.rovers.size());
+  deal.makespan = plan->makespan;
+  const core::RobotModel& robot = plan->robot;
+  for (size_t j = 0; j < problem.jobs.size(); ++j) {
+    const size_t r = static_cast<size_t>(plan->job_rover[j]);
+    deal.jobs[r].push_back(static_cast<int>(j));
+    const std::vector<core::ActivityId>& chain = robot.job_activities[j];
+    for (core::ActivityId a : chain) {
+      const core::RobotActivity& info = robot.activities[static_cast<size_t>(a)];
+      proto::PlannedActivity& planned = deal.plans[r].emplace_back();
+      proto::ActivityRef* ref = planned.mutable_activity();
+      ref->set_job(problem.jobs[j].name);
+      ref->set_kind(info.kind == core::RobotActivityKind::kLoad     ? proto::ActivityRef::LOAD
+                    : info.kind == core::RobotActivityKind::kUnload ? proto::ActivityRef::UNLOAD
+                                                                    : proto::ActivityRef::PROCESS);
+      ref->set_index(info.operation + 1);
+      planned.set_start(plan->schedule.start[static_cast<size_t>(a)]);
+      planned.set_end(planned.start() + robot.model.activities[static_cast<size_t>(a)].duration);
+    }
+    for (size_t k = 1; k < chain.size(); ++k) {
+      const core::RobotActivity& info = robot.activities[static_cast<size_t>(chain[k])];
+      if (info.kind != core::RobotActivityKind::kProcess || info.facility < 0) continue;
+      const size_t unload = static_cast<size_t>(chain[k - 1]);
+      const size_t process = static_cast<size_t>(chain[k]);
+      proto::FacilityReservation& res = deal.reservations[r].emplace_back();
+      res.set_facility(problem.facilities[static_cast<size_t>(info.facility)].name);
+      res.set_rover(problem.rovers[r].name);
+      res.set_job(problem.jobs[j].name);
+      res.set_operation(info.operation + 1);
+      res.set_from(plan->schedule.start[unload] + robot.model.activities[unload].duration);
+      res.set_to(plan->schedule.start[process] + robot.model.activities[process].duration);
+    }
+  }
+  return deal;
 }
 
 AuctionOutcome RunAuction(const core::RobotProblem& problem, const std::vector<std::string>& names,

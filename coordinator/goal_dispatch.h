@@ -9,8 +9,9 @@
 ///    (Award -> AwardReply). The others' plans did not change, so their bids stand:
 ///    only the winner bids again in the next round.
 ///  - round-robin: job j to rover j mod R.
-///  - central: one search over job-to-rover assignments in the coordinator
-///    (CalcCentralAssignment).
+///  - central: one joint plan over all rovers in the coordinator (core::SolveFleet,
+///    the quality reference): its assignment is the deal, and its facility intervals
+///    are what the rovers after each one plan around (DealCentral).
 /// With one rover every rule gives it every job, and no message is sent.
 
 #include <functional>
@@ -19,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/fleet_solve.h"
 #include "core/robot_problem.h"
 #include "core/status.h"
 #include "proto/link.pb.h"
@@ -35,6 +37,25 @@ core::StatusOr<Dispatch> ParseDispatch(std::string_view name);
 
 /// Job j to rover j mod `rovers`: per rover, its jobs in order.
 std::vector<std::vector<int>> DealRoundRobin(int jobs, int rovers);
+
+/// The central deal: the joint plan of core::SolveFleet.
+struct CentralDeal {
+  /// Per rover, its jobs (indices into problem.jobs) in job order.
+  std::vector<std::vector<int>> jobs;
+  /// Per rover, the facility reservations of the joint plan (DESIGN.md, "Shared
+  /// facilities"): per process, from the end of the unload that brings the item to the
+  /// end of the process, in job and operation order.
+  std::vector<std::vector<proto::FacilityReservation>> reservations;
+  /// Per rover, its activities in the joint plan: the plan its agent starts from.
+  std::vector<std::vector<proto::PlannedActivity>> plans;
+  /// The joint plan's makespan.
+  core::Time makespan = 0;
+};
+
+/// Plans every job of `problem` over all its rovers with core::SolveFleet (seeded from
+/// `seed`, its deterministic limits, no wall-clock cap), the trips back counted.
+/// Errors: SolveFleet's (no joint plan), naming the central dispatch.
+core::StatusOr<CentralDeal> DealCentral(const core::RobotProblem& problem, uint64_t seed);
 
 /// Sends `requests[r]` to every rover r that has one, then takes each answer in rover
 /// order (lockstep: nothing depends on which agent answers first). An entry is empty

@@ -8,9 +8,9 @@
 #include <optional>
 #include <thread>
 
-#include "coordinator/central_dispatch.h"
 #include "coordinator/event_campaign.h"
 #include "coordinator/in_process_agents.h"
+#include "coordinator/reservation_table.h"
 #include "proto/link_frame.h"
 #include "proto/scenario_loader.h"
 
@@ -170,6 +170,10 @@ struct AgentSlot {
   proto::Envelope::BodyCase request = proto::Envelope::BODY_NOT_SET;
   std::string lost_reason;
   core::Time lost_at = 0;
+  // The others' facility reservations it was last told to hold, and whether the table
+  // says otherwise now (it is told with its next observation).
+  std::vector<proto::FacilityReservation> told;
+  bool retell = false;
 
   void SetJobs(std::vector<int> indices, const core::RobotProblem& problem) {
     jobs = std::move(indices);
@@ -281,17 +285,53 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
   std::vector<proto::Observation> state(rovers);
   // The facility reservations each rover's plan published (DESIGN.md, "Shared
   // facilities"), and what rover r is told of: every other rover's, in rover order.
-  std::vector<std::vector<proto::FacilityReservation>> reserved(rovers);
+  // After a repair, changed reservations are published again; when two collide, the
+  // table's rule says who yields (reservation_table.h).
+  ReservationTable table(static_cast<int>(rovers));
+  bool table_changed = false;
+  // A plan made now is made after every other: it holds all the others' reservations.
   auto add_others = [&](size_t r, proto::PlanRequest& plan) {
-    for (size_t q = 0; q < rovers; ++q) {
-      if (q == r) continue;
-      for (const proto::FacilityReservation& res : reserved[q]) *plan.add_reservations() = res;
-    }
+    for (const proto::FacilityReservation& res : table.HeldBy(static_cast<int>(r), true)) *plan.add_reservations() = res;
+  };
+  // A reservation is under way once the unload that brings its item has started.
+  auto is_under_way = [&](const proto::FacilityReservation& res) {
+    auto it = history.find(res.job());
+    return it != history.end() && it->second.contains({static_cast<int>(proto::ActivityRef::UNLOAD), res.operation()});
+  };
+  // Rover r's reservations, marked so; the table's marks brought up to date.
+  auto under_way = [&](const google::protobuf::RepeatedPtrField<proto::FacilityReservation>& list) {
+    table.MarkUnderWay(is_under_way);
+    std::vector<proto::FacilityReservation> out(list.begin(), list.end());
+    for (proto::FacilityReservation& res : out) res.set_under_way(is_under_way(res));
+    return out;
   };
   // Takes the reservations of rover r's plan into the table and its trace record.
   auto publish = [&](size_t r, const proto::PlanReply& reply, proto::PlanRecord& plan) {
-    reserved[r].assign(reply.reservations().begin(), reply.reservations().end());
+    (void)table.Publish(static_cast<int>(r), under_way(reply.reservations()), now, true);
+    table_changed = true;
     if (rovers > 1) *plan.mutable_reservations() = reply.reservations();
+  };
+  // Every rover whose held reservations the table now changes is told at its next
+  // observation.
+  auto retell = [&]() {
+    if (!table_changed) return;
+    table_changed = false;
+    table.MarkUnderWay(is_under_way);
+    auto same = [](const proto::FacilityReservation& a, const proto::FacilityReservation& b) {
+      return a.SerializeAsString() == b.SerializeAsString();
+    };
+    for (size_t r = 0; r < rovers; ++r) {
+      AgentSlot& slot = slots[r];
+      if (slot.lost || slot.done || slot.disabled || !slot.link) continue;
+      const std::vector<proto::FacilityReservation> held = table.HeldBy(static_cast<int>(r));
+      slot.retell = !std::equal(held.begin(), held.end(), slot.told.begin(), slot.told.end(), same);
+    }
+  };
+  // The plan request `request` to rover r: what it holds from now on.
+  auto send_plan = [&](size_t r, const proto::Envelope& request) {
+    slots[r].told.assign(request.plan_request().reservations().begin(), request.plan_request().reservations().end());
+    slots[r].retell = false;
+    send(r, request);
   };
   // The slot's jobs whose items are not delivered, by `items` (world_->items()).
   auto undelivered_of = [&](const AgentSlot& slot, const std::vector<world::ItemStatus>& items) {
@@ -391,7 +431,8 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     slot.lost_reason = reason;
     slot.lost_at = now;
     slot.wake = world::kNever;
-    reserved[r].clear();
+    table.Withdraw(static_cast<int>(r));
+    table_changed = true;
     ++result.agents_lost;
     if (world_->driving(static_cast<int>(r))) {
       proto::Command halt;
@@ -420,7 +461,8 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     slot.disabled_at = now;
     slot.done = true;
     slot.wake = world::kNever;
-    reserved[r].clear();
+    table.Withdraw(static_cast<int>(r));
+    table_changed = true;
     ++result.rovers_disabled;
     GiveBack back;
     back.rover = r;
@@ -503,7 +545,7 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     event->set_time(now);
     event->set_rover(names[r]);
     if (!emit(record)) return false;
-    send(r, make_resume(r));
+    send_plan(r, make_resume(r));
     return take_plan(r);
   };
   // Lost rovers whose agents are back (recorded ones when replaying a trace).
@@ -602,10 +644,17 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
   // The jobs are dealt (goal_dispatch.h); one rover gets them all, with no message.
   const int num_jobs = static_cast<int>(problem_.jobs.size());
   std::vector<std::vector<int>> dealt = DealRoundRobin(num_jobs, static_cast<int>(rovers));
+  // Central: each rover's part of the joint plan, the plan its agent starts from.
+  std::vector<std::vector<proto::PlannedActivity>> hints(rovers);
+  std::vector<std::vector<proto::FacilityReservation>> guides(rovers);
   if (rovers > 1 && options_.dispatch == proto::TraceHeader::CENTRAL) {
-    core::StatusOr<std::vector<std::vector<int>>> central = CalcCentralDeal(problem_, options_.seed);
-    if (!central.ok()) return fail("the central dispatch found no assignment: " + central.status().message());
-    dealt = std::move(central).value();
+    core::StatusOr<CentralDeal> central = DealCentral(problem_, options_.seed);
+    if (!central.ok()) return fail(central.status().message());
+    dealt = std::move(central->jobs);
+    // Each rover plans around the final reservations of the rovers before it and the
+    // joint plan's of those after it: its own part of the joint plan stays feasible.
+    guides = std::move(central->reservations);
+    hints = std::move(central->plans);
   } else if (rovers > 1 && options_.dispatch == proto::TraceHeader::AUCTION) {
     AuctionHooks hooks;
     hooks.exchange = exchange;
@@ -664,6 +713,10 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     for (int j : slots[r].jobs) request.mutable_plan_request()->add_jobs(problem_.jobs[static_cast<size_t>(j)].name);
     request.mutable_plan_request()->set_time(0);
     add_others(r, *request.mutable_plan_request());
+    for (size_t q = r + 1; q < rovers; ++q) {
+      for (const proto::FacilityReservation& res : guides[q]) *request.mutable_plan_request()->add_reservations() = res;
+    }
+    for (const proto::PlannedActivity& a : hints[r]) *request.mutable_plan_request()->add_hint() = a;
     send(r, request);
     core::StatusOr<proto::Envelope> answer = receive(r);
     if (!answer.ok()) return fail("rover " + names[r] + " has no plan: " + answer.status().message());
@@ -681,6 +734,10 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     if (!reply.ok()) return fail("rover " + names[r] + " has no plan: " + reply.error());
     planned = std::max<core::Time>(planned, reply.makespan());
   }
+  // What each rover holds from now on (the joint plan's intervals guided the first
+  // plans only): rover r those of the rovers before it.
+  for (size_t r = 0; r < rovers; ++r) slots[r].told = table.HeldBy(static_cast<int>(r));
+  table_changed = false;
   if (options_.plan_only) return finish();
   // Every event, drawn campaigns included, is recorded before the first observation.
   std::vector<proto::Event> events = options_.events;
@@ -719,8 +776,14 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
       AgentSlot& slot = slots[r];
       if (slot.lost || slot.done) continue;
       KeepWhatConcerns(observation, slot.job_names);
-      const bool due = slot.wake <= now;
+      const bool due = slot.wake <= now || slot.retell;
       if (!due && !HasNews(observation, slot.last_sent ? &*slot.last_sent : nullptr)) continue;
+      if (slot.retell) {
+        slot.told = table.HeldBy(static_cast<int>(r));
+        slot.retell = false;
+        proto::ReservationUpdate* update = observation.mutable_reservations();
+        for (const proto::FacilityReservation& res : slot.told) *update->add_reservations() = res;
+      }
       proto::TraceRecord seen;
       *seen.mutable_observation() = observation;
       if (!emit(seen)) return finish();
@@ -730,6 +793,7 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
       ++result.observations;
       observation.clear_reports();
       observation.clear_events();
+      observation.clear_reservations();
       slot.last_sent = std::move(observation);
     }
     // Phase 2: every answer, in rover order; then the commands, in rover order.
@@ -761,6 +825,11 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
           break;
         }
       }
+      for (const proto::FacilityReservation& res : reply.reservations().reservations()) {
+        if (fault.empty() && res.rover() != names[r]) {
+          fault = "it published a reservation for rover '" + res.rover() + "'";
+        }
+      }
       if (!fault.empty()) {
         if (!lose(r, "rover '" + names[r] + "': " + fault)) return finish();
         continue;
@@ -769,6 +838,19 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
         proto::TraceRecord repair;
         *repair.mutable_repair() = made;
         if (!emit(repair)) return finish();
+      }
+      if (reply.has_reservations() && rovers > 1) {
+        proto::TraceRecord record;
+        proto::ReservationRecord* published = record.mutable_reservations();
+        published->set_time(now);
+        published->set_rover(names[r]);
+        *published->mutable_reservations() = reply.reservations().reservations();
+        for (proto::ReservationCollision& c :
+             table.Publish(static_cast<int>(r), under_way(reply.reservations().reservations()), now, false)) {
+          *published->add_collisions() = std::move(c);
+        }
+        table_changed = true;
+        if (!emit(record)) return finish();
       }
       for (const proto::Command& command : reply.commands()) {
         proto::TraceRecord sent;
@@ -798,12 +880,13 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     // current state, then lost agents that came back rejoin.
     if (!settle_give_backs()) return finish();
     std::sort(replan.begin(), replan.end());
-    for (size_t r : replan) send(r, make_resume(r));
+    for (size_t r : replan) send_plan(r, make_resume(r));
     for (size_t r : replan) {
       if (!take_plan(r)) return finish();
     }
     replan.clear();
     if (!rejoin_all()) return finish();
+    retell();
     auto work_left = [&](bool lost) {
       for (const AgentSlot& slot : slots) {
         if (slot.lost == lost && (lost ? !undelivered(slot).empty() : !slot.done)) return true;

@@ -129,6 +129,10 @@ std::string DescribeRecord(const proto::TraceRecord& record) {
              record.auction().winner() + ")";
     case proto::TraceRecord::kDisabled:
       return "rover " + record.disabled().rover() + " disabled at t=" + std::to_string(record.disabled().time());
+    case proto::TraceRecord::kReservations:
+      return "reservations of rover " + record.reservations().rover() + " published again at t=" +
+             std::to_string(record.reservations().time()) + " (" +
+             std::to_string(record.reservations().collisions_size()) + " collisions)";
     case proto::TraceRecord::RECORD_NOT_SET:
       break;
   }

@@ -123,6 +123,21 @@ Status ValidateOptions(const FleetSolveOptions& options) {
   return errors.empty() ? Status() : Status::Error("fleet solve options: " + errors);
 }
 
+// CompileFleetModel, then, unless items may wait at facilities, every process starts
+// as the unload that brings its item ends.
+StatusOr<RobotModel> CompileCandidate(const RobotProblem& problem, const std::vector<int>& job_rover,
+                                      const FleetSolveOptions& options, const std::vector<JobPrecedence>& precedences) {
+  StatusOr<RobotModel> robot = CompileFleetModel(problem, job_rover, options.final_delivery, precedences);
+  if (!robot.ok() || options.items_wait_at_facilities) return robot;
+  for (const std::vector<ActivityId>& chain : robot->job_activities) {
+    for (size_t k = 1; k < chain.size(); ++k) {
+      if (robot->activities[static_cast<size_t>(chain[k])].kind != RobotActivityKind::kProcess) continue;
+      robot->model.AddConstraint(EndOf(chain[k - 1]), StartOf(chain[k]), 0, 0);
+    }
+  }
+  return robot;
+}
+
 // A move of the local search: job `job` to rover `rover`, or (swap) jobs `job` and
 // `other` exchange rovers.
 struct Move {
@@ -299,7 +314,7 @@ class FleetSearch {
         if (before >= 0 && after >= 0) precedences.push_back({before, after});
       }
     }
-    StatusOr<RobotModel> robot = CompileFleetModel(*problem, job_rover, options_.final_delivery, precedences);
+    StatusOr<RobotModel> robot = CompileCandidate(*problem, job_rover, options_, precedences);
     ROVERLOOP_CHECK(robot.ok());  // SolveFleet checked the rovers and the problem compiles.
     StatusOr<PartialOrderSchedule> empty = PartialOrderSchedule::Make(robot->model);
     if (!empty.ok()) {
@@ -515,8 +530,7 @@ StatusOr<FleetPlan> SolveFleet(const RobotProblem& problem, const FleetSolveOpti
   const size_t candidates = std::min(ranked.size(), static_cast<size_t>(options.iflat_candidates));
   for (size_t k = 0; k < candidates; ++k) {
     const std::vector<int>& assignment = ranked[k].second;
-    StatusOr<RobotModel> robot =
-        CompileFleetModel(problem, assignment, options.final_delivery, options.job_precedences);
+    StatusOr<RobotModel> robot = CompileCandidate(problem, assignment, options, options.job_precedences);
     ROVERLOOP_CHECK(robot.ok());
     Schedule schedule = search.EvaluateFull(assignment).schedule;
     if (options.iflat_max_iterations > 0 && !search.OutOfTime()) {

@@ -62,6 +62,11 @@ struct FleetSolveOptions {
   bool final_delivery = true;
   /// Precedences between jobs, added to every candidate's model (CompileFleetModel).
   std::vector<JobPrecedence> job_precedences;
+  /// False: no item waits at a facility, each process starts as the unload that brings
+  /// its item ends, so no two items are ever at one facility at once and items are
+  /// processed in arrival order (as the world processes them, and as agents plan
+  /// around other rovers' facility reservations: the central dispatch).
+  bool items_wait_at_facilities = true;
 };
 
 /// The joint plan.

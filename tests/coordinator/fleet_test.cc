@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "agents/auction_plan.h"
-#include "coordinator/central_dispatch.h"
 #include "coordinator/event_campaign.h"
 #include "coordinator/in_process_agents.h"
 #include "coordinator/simulation.h"
@@ -265,6 +264,114 @@ TEST(SharedFacilities, PublishedReservationsNeverOverlap) {
   }
 }
 
+// The executed joint schedule of the fleet, checked on its own: per facility, the
+// intervals its items were there (from the end of the unload that brought each to the
+// end of its process, as executed), rover against rover, never overlap. Returns the
+// first overlap, or "".
+std::string FindExecutedOverlap(const FleetRun& run) {
+  struct Presence {
+    std::string rover, job;
+    int facility = -1;
+    int64_t from = 0, to = 0;
+  };
+  std::vector<Presence> all;
+  for (const proto::AgentReport& report : run.result.reports) {
+    std::map<std::pair<std::string, int>, int64_t> unloaded;
+    for (const proto::ActivityReport& a : report.activities()) {
+      if (a.activity().kind() == proto::ActivityRef::UNLOAD) unloaded[{a.activity().job(), a.activity().index()}] = a.actual_end();
+    }
+    for (const proto::ActivityReport& a : report.activities()) {
+      if (a.activity().kind() != proto::ActivityRef::PROCESS || a.actual_end() < 0) continue;
+      const int job = JobIndex(run.problem, a.activity().job());
+      const int facility = run.problem.jobs[static_cast<size_t>(job)].operations[static_cast<size_t>(a.activity().index() - 1)].facility;
+      all.push_back({report.rover(), a.activity().job(), facility, unloaded[{a.activity().job(), a.activity().index()}], a.actual_end()});
+    }
+  }
+  for (size_t i = 0; i < all.size(); ++i) {
+    for (size_t k = i + 1; k < all.size(); ++k) {
+      const Presence& a = all[i];
+      const Presence& b = all[k];
+      if (a.facility != b.facility || a.rover == b.rover || a.to <= b.from || b.to <= a.from) continue;
+      return a.rover + " " + a.job + " [" + std::to_string(a.from) + ", " + std::to_string(a.to) + ") and " + b.rover +
+             " " + b.job + " [" + std::to_string(b.from) + ", " + std::to_string(b.to) + ") at facility " +
+             run.problem.facilities[static_cast<size_t>(a.facility)].name;
+    }
+  }
+  return "";
+}
+
+// A scripted delay pushes rover A's process at a shared facility into rover B's
+// reservation there (A planned first, so it did not hold B's). A's repaired
+// reservations are published again; the collision is decided by the rule (the one
+// under way keeps its place, else the one published later yields), the yielder is
+// told the other's reservation and repairs around it, and the executed schedule never
+// has two rovers' items at one facility at once; a thread pool gives the same trace.
+TEST(SharedFacilities, ARepairedReservationThatCollidesYieldsByTheRule) {
+  int decided = 0;
+  for (uint64_t seed : {1, 2, 3, 4, 5, 6}) {
+    const proto::Scenario scenario = Generated(2, 6, seed, 2);
+    const FleetRun calm = RunFleet(scenario, RunOptions{});
+    ASSERT_TRUE(calm.result.completed) << calm.result.failure;
+    // A's reservation x, then B's y on the same facility, the closest such pair.
+    std::vector<proto::FacilityReservation> a, b;
+    for (const proto::TraceRecord& record : calm.records) {
+      if (!record.has_plan()) continue;
+      auto& into = record.plan().rover() == scenario.rovers(0).name() ? a : b;
+      into.assign(record.plan().reservations().begin(), record.plan().reservations().end());
+    }
+    const proto::FacilityReservation* x = nullptr;
+    const proto::FacilityReservation* y = nullptr;
+    for (const proto::FacilityReservation& p : a) {
+      for (const proto::FacilityReservation& q : b) {
+        if (p.facility() != q.facility() || p.to() > q.from() || p.from() < 50) continue;
+        if (x == nullptr || q.from() - p.to() < y->from() - x->to()) {
+          x = &p;
+          y = &q;
+        }
+      }
+    }
+    if (x == nullptr) continue;
+    // Delay the load that brings x's item, known from the start, so that x starts
+    // inside y.
+    RunOptions options;
+    proto::Event& delay = options.events.emplace_back();
+    delay.set_time(0);
+    proto::ActivityRef* load = delay.mutable_activity_delay()->mutable_activity();
+    load->set_job(x->job());
+    load->set_kind(proto::ActivityRef::LOAD);
+    load->set_index(x->operation() - 1);
+    delay.mutable_activity_delay()->set_amount(y->from() - x->from() + 1);
+    const FleetRun run = RunFleet(scenario, options);
+    ASSERT_TRUE(run.result.completed) << "seed " << seed << ": " << run.result.failure;
+    EXPECT_EQ(FindExecutedOverlap(run), "") << "seed " << seed;
+    for (size_t k = 0; k < run.records.size(); ++k) {
+      if (!run.records[k].has_reservations()) continue;
+      for (const proto::ReservationCollision& c : run.records[k].reservations().collisions()) {
+        // The rule, restated: under way keeps its place; else the publisher (later) yields.
+        const bool other_keeps = c.other().under_way() || !c.published().under_way();
+        const std::string& yielder = other_keeps ? c.published().rover() : c.other().rover();
+        const proto::FacilityReservation& kept = other_keeps ? c.other() : c.published();
+        EXPECT_EQ(c.yielder(), yielder) << "seed " << seed;
+        // The yielder is told the kept reservation at its next observation.
+        bool told = false;
+        for (size_t n = k + 1; n < run.records.size() && !told; ++n) {
+          const proto::TraceRecord& later = run.records[n];
+          if (!later.has_observation() || later.observation().rover() != yielder) continue;
+          for (const proto::FacilityReservation& held : later.observation().reservations().reservations()) {
+            told = told || (held.job() == kept.job() && held.operation() == kept.operation());
+          }
+          if (later.observation().has_reservations()) break;
+        }
+        EXPECT_TRUE(told || kept.to() <= run.records[k].reservations().time()) << "seed " << seed << ": " << yielder
+                                                                               << " was not told of " << kept.job();
+        ++decided;
+      }
+    }
+    EXPECT_EQ(RunFleet(scenario, options, 2).result.trace_hash, run.result.trace_hash) << "seed " << seed;
+  }
+  EXPECT_GT(decided, 0) << "no delay made a collision: the test proves nothing";
+}
+
 // Every dispatch rule gives a lone rover every job, with no auction message: the run
 // is the one it always was.
 TEST(Dispatch, OneRoverGetsEveryJobWhateverTheRule) {
@@ -289,18 +396,30 @@ TEST(Auction, SameTraceOnAThreadPool) {
   for (int threads : {1, 3}) EXPECT_EQ(RunFleet(scenario, RunOptions{}, threads).result.trace_hash, inproc) << threads;
 }
 
-// The central deal is no worse than round-robin on the fleet's planned makespan.
-TEST(Dispatch, CentralIsNoWorseThanRoundRobinOnItsOwnMeasure) {
-  for (uint64_t seed : {1, 2}) {
-    const proto::Scenario scenario = Generated(3, 7, seed);
-    core::StatusOr<core::RobotProblem> problem = proto::MakeRobotProblem(scenario);
-    ASSERT_TRUE(problem.ok());
-    core::StatusOr<std::vector<std::vector<int>>> central = CalcCentralDeal(*problem, scenario.seed());
-    ASSERT_TRUE(central.ok()) << central.status().message();
-    size_t dealt = 0;
-    for (const std::vector<int>& jobs : *central) dealt += jobs.size();
-    EXPECT_EQ(dealt, problem->jobs.size());
-    EXPECT_LE(FleetMakespan(*problem, *central), FleetMakespan(*problem, DealRoundRobin(7, 3))) << "seed " << seed;
+// The central deal (one joint plan, core::SolveFleet) is the quality reference: its
+// fleet's planned makespan (each rover planning as in a run) is no worse than
+// round-robin's or the auction's, it deals every job, and the joint plan of the rovers'
+// plans is valid for the whole problem.
+TEST(Dispatch, CentralIsNoWorseThanRoundRobinAndAuction) {
+  for (uint64_t seed : {1, 2, 3, 4}) {
+    const proto::Scenario scenario = Generated(2 + static_cast<int>(seed % 3), 7, seed, 3);
+    std::map<Dispatch, core::Time> makespan;
+    for (Dispatch dispatch : {proto::TraceHeader::AUCTION, proto::TraceHeader::ROUND_ROBIN, proto::TraceHeader::CENTRAL}) {
+      RunOptions options;
+      options.dispatch = dispatch;
+      options.plan_only = true;
+      const FleetRun run = RunFleet(scenario, options);
+      ASSERT_FALSE(run.result.failed) << DispatchName(dispatch) << " seed " << seed << ": " << run.result.failure;
+      size_t dealt = 0;
+      for (const std::vector<std::string>& jobs : run.result.dealt) dealt += jobs.size();
+      EXPECT_EQ(dealt, run.problem.jobs.size()) << DispatchName(dispatch) << " seed " << seed;
+      const core::ValidationReport planned = ValidateJointPlan(run, false);
+      EXPECT_TRUE(planned.valid) << DispatchName(dispatch) << " seed " << seed << ": "
+                                 << (planned.violations.empty() ? "" : planned.violations.front().message);
+      makespan[dispatch] = run.result.planned_makespan;
+    }
+    EXPECT_LE(makespan[proto::TraceHeader::CENTRAL], makespan[proto::TraceHeader::ROUND_ROBIN]) << "seed " << seed;
+    EXPECT_LE(makespan[proto::TraceHeader::CENTRAL], makespan[proto::TraceHeader::AUCTION]) << "seed " << seed;
   }
 }
 
