@@ -3,7 +3,8 @@
 //   exactly the kind ExpectedAnswer names, and an error has a message;
 // - the agent's end: a fresh AgentSession for rover "robot" of
 //   scenarios/lab-single.textproto handles the envelope (an Observation after a fixed
-//   PlanRequest for sample1, so that it reaches a planned agent). Property: it answers
+//   PlanRequest for sample1, so that it reaches a planned agent; an Award after a call
+//   for bids on sample1 and sample2, so that it may take a cached insertion). Property: it answers
 //   a request with the kind the coordinator expects or a Goodbye with a reason, and
 //   anything else with a Heartbeat (to a Heartbeat) or a Goodbye.
 
@@ -45,8 +46,8 @@ const proto::Welcome& LabSingleWelcome() {
 
 void CheckCoordinator(const proto::Envelope& answer) {
   for (const proto::Envelope::BodyCase request :
-       {proto::Envelope::kPlanRequest, proto::Envelope::kObservation,
-        proto::Envelope::kReportRequest}) {
+       {proto::Envelope::kPlanRequest, proto::Envelope::kObservation, proto::Envelope::kReportRequest,
+        proto::Envelope::kBidRequest, proto::Envelope::kAward}) {
     const core::Status status = coordinator::CheckAnswer(request, answer);
     ROVERLOOP_CHECK(status.ok() == (answer.body_case() == coordinator::ExpectedAnswer(request)));
     ROVERLOOP_CHECK(status.ok() || !status.message().empty());
@@ -62,6 +63,13 @@ void CheckSession(const proto::Envelope& request) {
     plan.mutable_plan_request()->add_jobs("sample1");
     const proto::Envelope planned = (*session)->Handle(plan);
     ROVERLOOP_CHECK(planned.has_plan_reply() && planned.plan_reply().ok());
+  }
+  if (request.has_award()) {
+    proto::Envelope call;
+    call.mutable_bid_request()->add_jobs("sample1");
+    call.mutable_bid_request()->add_jobs("sample2");
+    const proto::Envelope bids = (*session)->Handle(call);
+    ROVERLOOP_CHECK(bids.has_bid_reply() && bids.bid_reply().bids_size() == 2);
   }
   const proto::Envelope answer = (*session)->Handle(request);
   const proto::Envelope::BodyCase expected = coordinator::ExpectedAnswer(request.body_case());

@@ -44,6 +44,7 @@ void Write(const std::filesystem::path& path, const std::string& bytes) {
 
 std::vector<std::pair<std::string, proto::Envelope>> Envelopes(const proto::Scenario& scenario) {
   std::vector<std::pair<std::string, proto::Envelope>> all;
+  all.reserve(32);  // the pointers below stay valid while envelopes are added
   auto add = [&](const std::string& name) -> proto::Envelope& {
     return all.emplace_back(name, proto::Envelope()).second;
   };
@@ -71,6 +72,10 @@ std::vector<std::pair<std::string, proto::Envelope>> Envelopes(const proto::Scen
   planned->mutable_activity()->set_kind(proto::ActivityRef::LOAD);
   planned->set_start(41);
   planned->set_end(49);
+  auto add_jobs_to = [](proto::PlanRequest& request) {
+    request.set_time(300);
+    request.add_jobs("sample1");
+  };
   proto::Observation* observation = add("observation").mutable_observation();
   observation->set_time(120);
   observation->set_rover("robot");
@@ -92,6 +97,49 @@ std::vector<std::pair<std::string, proto::Envelope>> Envelopes(const proto::Scen
   report->set_planned_makespan(9738);
   report->set_actual_makespan(9800);
   report->set_done(true);
+  // The goal auction and the shared facilities (DESIGN.md, "Many rovers").
+  proto::FacilityReservation reservation;
+  reservation.set_facility("spectrometer");
+  reservation.set_rover("other");
+  reservation.set_job("sample3");
+  reservation.set_operation(1);
+  reservation.set_from(200);
+  reservation.set_to(260);
+  proto::BidRequest* bid_request = add("bid_request").mutable_bid_request();
+  bid_request->add_jobs("sample1");
+  bid_request->add_jobs("sample2");
+  proto::PlanRequest* resume = add("bid_request_resume").mutable_bid_request()->mutable_resume();
+  add_jobs_to(*resume);
+  proto::BidReply* bid_reply = add("bid_reply").mutable_bid_reply();
+  proto::Bid* bid = bid_reply->add_bids();
+  bid->set_rover("robot");
+  bid->set_job("sample1");
+  bid->set_ok(true);
+  bid->set_makespan(1800);
+  bid->set_total_completion(1800);
+  proto::Bid* refused = bid_reply->add_bids();
+  refused->set_rover("robot");
+  refused->set_job("sample9");
+  refused->set_error("bid_request.jobs[1] = 'sample9': not a job of the scenario");
+  add("award").mutable_award()->set_job("sample1");
+  proto::Bid* committed = add("award_reply").mutable_award_reply()->mutable_committed();
+  *committed = *bid;
+  proto::PlanRequest* held = add("plan_request_reservations").mutable_plan_request();
+  held->add_jobs("sample1");
+  *held->add_reservations() = reservation;
+  proto::PlannedActivity* hinted = held->add_hint();
+  hinted->mutable_activity()->set_job("sample1");
+  hinted->mutable_activity()->set_kind(proto::ActivityRef::LOAD);
+  hinted->set_start(0);
+  hinted->set_end(8);
+  proto::Observation* retold = add("observation_reservations").mutable_observation();
+  *retold = *observation;
+  *retold->mutable_reservations()->add_reservations() = reservation;
+  proto::AgentReply* republished = add("reply_reservations").mutable_reply();
+  proto::FacilityReservation own = reservation;
+  own.set_rover("robot");
+  own.set_job("sample1");
+  *republished->mutable_reservations()->add_reservations() = own;
   return all;
 }
 

@@ -1,0 +1,3 @@
+Z
+sample1
+sample2

@@ -1,0 +1,4 @@
+*Bsample12&
+spectrometerothersample3 (È0„:
+
+sample1

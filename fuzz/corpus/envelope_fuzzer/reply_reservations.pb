@@ -1,0 +1,3 @@
+B*:(
+&
+spectrometerrobotsample1 (È0„
