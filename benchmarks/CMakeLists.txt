@@ -13,3 +13,5 @@ target_link_libraries(fleet_solve_benchmark PRIVATE roverloop_proto)
 target_link_libraries(robot_repair_benchmark PRIVATE roverloop_agents roverloop_proto)
 # The travel matrix benchmark builds scenarios (proto).
 target_link_libraries(travel_matrix_benchmark PRIVATE roverloop_proto)
+# The bid benchmark drives one agent's session (agents) on a generated scenario.
+target_link_libraries(bid_benchmark PRIVATE roverloop_agents roverloop_proto)
