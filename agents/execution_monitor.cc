@@ -299,7 +299,8 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
   }
 
   // No item of this rover waits at a facility another rover has reserved: a process
-  // there whose unload has not started begins as the unload ends.
+  // there whose unload has not started begins as the unload ends (a delayed process
+  // exactly its delay later: the item waits that long anyway).
   std::vector<bool> reserved(catalog_->problem().facilities.size(), false);
   for (const GhostActivity& ghost : ghosts_) {
     if (ghost.kind == GhostActivity::Kind::kReservation && ghost.to > ghost.from) {
@@ -313,7 +314,8 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
           facts_[static_cast<size_t>(chain[k - 1])].started) {
         continue;
       }
-      model.AddConstraint(core::EndOf(chain[k - 1]), core::StartOf(chain[k]), 0, 0);
+      const Time wait = facts_[static_cast<size_t>(chain[k])].wait;
+      model.AddConstraint(core::EndOf(chain[k - 1]), core::StartOf(chain[k]), wait, wait);
     }
   }
 
