@@ -246,6 +246,14 @@ void ExecutionMonitor::AddReservation(int facility, Time from, Time to, std::str
   ghosts_.push_back({GhostActivity::Kind::kReservation, facility, from, std::max(from, to), 0, 0, std::move(name)});
 }
 
+void ExecutionMonitor::MoveReservation(size_t ghost, Time from, Time to, std::string name) {
+  GhostActivity& g = ghosts_[ghost];
+  if (g.kind != GhostActivity::Kind::kReservation) return;
+  g.from = from;
+  g.to = std::max(from, to);
+  g.name = std::move(name);
+}
+
 void ExecutionMonitor::SplitEnergyGhost(size_t ghost, int64_t deficit, Time recharged) {
   GhostActivity& g = ghosts_[ghost];
   if (g.kind != GhostActivity::Kind::kEnergy || deficit <= 0) return;
@@ -360,7 +368,8 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
   }
 
   // No item of this rover waits at a facility another rover has reserved: a process
-  // there whose unload has not started begins as the unload ends.
+  // there whose unload has not started begins as the unload ends (a delayed process
+  // exactly its delay later: the item waits that long anyway).
   std::vector<bool> reserved(catalog_->problem().facilities.size(), false);
   for (const GhostActivity& ghost : ghosts_) {
     if (ghost.kind == GhostActivity::Kind::kReservation && ghost.to > ghost.from) {
@@ -374,7 +383,8 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
           facts_[static_cast<size_t>(chain[k - 1])].started) {
         continue;
       }
-      model.AddConstraint(core::EndOf(chain[k - 1]), core::StartOf(chain[k]), 0, 0);
+      const Time wait = facts_[static_cast<size_t>(chain[k])].wait;
+      model.AddConstraint(core::EndOf(chain[k - 1]), core::StartOf(chain[k]), wait, wait);
     }
   }
 

@@ -16,3 +16,5 @@ target_link_libraries(travel_matrix_benchmark PRIVATE roverloop_proto)
 # The world benchmark drives the Box2D world over a scenario file.
 target_link_libraries(world_benchmark PRIVATE roverloop_world roverloop_proto)
 target_compile_definitions(world_benchmark PRIVATE ROVERLOOP_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+# The bid benchmark drives one agent's session (agents) on a generated scenario.
+target_link_libraries(bid_benchmark PRIVATE roverloop_agents roverloop_proto)
