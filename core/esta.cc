@@ -55,18 +55,27 @@ struct ConflictSet {
   void AddPair(int resource_index, const Precedence& a, const Precedence& b) {
     if (rank) {
       const Precedence pair[2] = {a, b};
-      const Time r = rank(*context, resource_index, pair, pair + 2);
-      ++count;
-      if (r >= best_rank) return;
-      best_rank = r;
-      options.assign(pair, pair + 2);
-      begin.assign({0, 2});
-      resource.assign(1, resource_index);
+      AddRankedPair(resource_index, rank(*context, resource_index, pair, pair + 2), a, b);
       return;
     }
     options.push_back(a);
     options.push_back(b);
     Close(resource_index);
+  }
+  // A conflict of two options whose rank `r` is known (with a rank).
+  void AddRankedPair(int resource_index, Time r, const Precedence& a, const Precedence& b) {
+    ++count;
+    if (r >= best_rank) return;
+    best_rank = r;
+    options.assign({a, b});
+    begin.assign({0, 2});
+    resource.assign(1, resource_index);
+  }
+  // Reads the clock every 4096 calls; true once the deadline has passed.
+  bool PastDeadline(int64_t& calls) {
+    if ((++calls & 4095) != 0 || deadline == std::chrono::steady_clock::time_point::max()) return timed_out;
+    timed_out = timed_out || std::chrono::steady_clock::now() >= deadline;
+    return timed_out;
   }
   void Close(int resource_index) {
     ++count;
@@ -103,6 +112,7 @@ struct Scratch {
   // one step moves few of them, so the next sort starts nearly sorted.
   std::vector<std::vector<int>> sorted;
   std::vector<std::vector<int>> sorted_end;  // cumulative uses by earliest end
+  std::vector<std::vector<int>> latest_first;  // cumulative uses by latest start
   std::vector<Time> key_start;
   std::vector<Time> key_end;
   std::vector<int> active;
@@ -156,10 +166,65 @@ Time Setup(const UnaryResource& r, size_t i, size_t j) {
   return r.setup_matrix[static_cast<size_t>(r.setup_class[i])][static_cast<size_t>(r.setup_class[j])];
 }
 
-// Two activities of a unary resource conflict when, in the earliest-start schedule,
-// neither `x then y` nor `y then x` holds with its setup time (SP-PCP, Oddi et al.
-// 2009). Scanning in order of earliest start, a later activity that starts after x's
-// end plus x's largest setup cannot conflict with x, nor can any after it.
+// Two activities i and j of a unary resource conflict when, in the earliest-start
+// schedule, neither `i then j` nor `j then i` holds with its setup time (SP-PCP, Oddi
+// et al. 2009). The two precedences that resolve it go in `options`.
+bool UnaryPairConflicts(const UnaryResource& r, size_t i, size_t j, Time start_i, Time end_i,
+                        Time start_j, Time end_j, Precedence options[2]) {
+  const Time ij = Setup(r, i, j);
+  const Time ji = Setup(r, j, i);
+  if (end_i + ij <= start_j || end_j + ji <= start_i) return false;
+  const ActivityId x = r.activities[i];
+  const ActivityId y = r.activities[j];
+  options[0] = {EndOf(x), StartOf(y), ij};
+  options[1] = {EndOf(y), StartOf(x), ji};
+  return true;
+}
+
+Time Slack(const PartialOrderSchedule& pos, const Precedence& p) {
+  return pos.ub(p.to) - pos.lb(p.from) - p.lag;
+}
+
+// 0 when no option of the conflict is feasible, else 1.
+Time RankFeasible(const RankContext& context, int, const Precedence* first, const Precedence* last) {
+  for (const Precedence* p = first; p != last; ++p) {
+    if (Slack(*context.pos, *p) >= 0) return 1;
+  }
+  return 0;
+}
+
+// Most constrained conflict: the one whose best ordering keeps the least slack; one
+// with a single feasible ordering comes first (Cesta et al. 2002, sec. 4). `best` is
+// the largest slack of the conflict's orderings, `feasible` how many keep one >= 0.
+Time UrgencyOf(const RankContext& context, int resource, Time best, int feasible) {
+  if (feasible == 1) return kForced;
+  // Where unary orderings anchor cumulative uses (the arm and the carried legs),
+  // conflicts of a capacity above one go first: levelled by use orderings, they
+  // keep the arm from committing to orders that cross more legs than the capacity
+  // holds, a dead end the lookahead below cannot always see (measured: 11 of 50
+  // generated robot scenarios solved without this, 50 of 50 with it). Capacity one
+  // needs no such priority: PostImpliedUseOrders settles it with each arm order.
+  const Model& model = context.pos->model();
+  if (context.lookahead && !IsUnary(model, resource) && CumulativeCapacity(model, resource) > 1) {
+    return kForced + 1;
+  }
+  return best;
+}
+
+Time RankUrgency(const RankContext& context, int resource, const Precedence* first, const Precedence* last) {
+  Time best = std::numeric_limits<Time>::min();
+  int feasible = 0;
+  for (const Precedence* p = first; p != last; ++p) {
+    const Time slack = Slack(*context.pos, *p);
+    if (slack >= 0) ++feasible;
+    best = std::max(best, slack);
+  }
+  return UrgencyOf(context, resource, best, feasible);
+}
+
+// Every conflicting pair of a unary resource, in collection order. Scanning in order
+// of earliest start, a later activity that starts after i's end plus i's largest setup
+// cannot conflict with i, nor can any after it.
 void CollectUnary(const PartialOrderSchedule& pos, const UnaryResource& r, int index,
                   const std::vector<Time>& largest_setup, Scratch& scratch, ConflictSet& out) {
   const size_t n = r.activities.size();
@@ -173,22 +238,233 @@ void CollectUnary(const PartialOrderSchedule& pos, const UnaryResource& r, int i
   }
   std::vector<int>& order = SortedOf(scratch, index);
   SortFromLast(order, n, [&](int a, int b) { return start[a] != start[b] ? start[a] < start[b] : a < b; });
+  Precedence options[2];
   for (size_t oi = 0; oi < n; ++oi) {
     const size_t i = static_cast<size_t>(order[oi]);
     const Time reach = end[i] + (largest_setup.empty() ? 0 : largest_setup[i]);
     for (size_t oj = oi + 1; oj < n; ++oj) {
       const size_t j = static_cast<size_t>(order[oj]);
       if (start[j] >= reach) break;
-      const Time xy = Setup(r, i, j);
-      const Time yx = Setup(r, j, i);
-      if (end[i] + xy <= start[j] || end[j] + yx <= start[i]) continue;
-      const ActivityId x = r.activities[i];
-      const ActivityId y = r.activities[j];
-      out.AddPair(index, {EndOf(x), StartOf(y), xy}, {EndOf(y), StartOf(x), yx});
+      if (!UnaryPairConflicts(r, i, j, start[i], end[i], start[j], end[j], options)) continue;
+      out.AddPair(index, options[0], options[1]);
       if (out.settled()) return;
     }
   }
 }
+
+// The most urgent conflict of one unary resource, kept up to date from step to step of
+// a pass. In the earliest-start order, the row of activity i holds its pairs with the
+// activities after it that start before i's end plus its largest setup (the only ones
+// that can conflict with it), and the row keeps its first pair of least rank. A step
+// moves the bounds of a few activities (the network's change log says which); a row
+// is ranked again only when its own activity moved or one that moved starts, before
+// or after, inside its window, and only when the scan reaches it. The chosen conflict
+// is that of a full scan: the first pair of least rank in collection order.
+class UnaryConflicts {
+ public:
+  UnaryConflicts(const UnaryResource& r, int index, const std::vector<Time>& largest_setup)
+      : r_(&r), index_(index), largest_setup_(&largest_setup) {
+    // The setups flat, by class, for the pair scan.
+    if (r.has_setups()) {
+      classes_ = r.setup_matrix.size();
+      setup_.resize(classes_ * classes_);
+      for (size_t a = 0; a < classes_; ++a) {
+        for (size_t b = 0; b < classes_; ++b) setup_[a * classes_ + b] = r.setup_matrix[a][b];
+      }
+    }
+  }
+
+  // Every activity as moved (the first step, and after a retraction).
+  void MoveAll() { fresh_ = true; }
+  // Activity `i` (an index into the resource's activities) may have moved.
+  void Moved(int i) {
+    if (fresh_ || moved_flag_[static_cast<size_t>(i)]) return;
+    moved_flag_[static_cast<size_t>(i)] = 1;
+    moved_.push_back(i);
+  }
+
+  // Offers the rows' best pairs to `out` (ranked) in collection order, ranking the rows
+  // that need it, until `out` is settled.
+  void Collect(const PartialOrderSchedule& pos, ConflictSet& out) {
+    ROVERLOOP_CHECK(out.rank == RankUrgency);  // the rows rank their pairs with it
+    if (fresh_) {
+      Rebuild(pos);
+    } else if (!moved_.empty()) {
+      Update(pos);
+    }
+    for (size_t p = 0; p < order_.size(); ++p) {
+      const size_t i = static_cast<size_t>(order_[p]);
+      if (dirty_[i] && !RankRow(p, out)) return;
+      if (partner_[i] < 0) continue;
+      const size_t j = static_cast<size_t>(partner_[i]);
+      Precedence options[2];
+      UnaryPairConflicts(*r_, i, j, now_[i].start, now_[i].end, now_[j].start, now_[j].end, options);
+      out.AddRankedPair(index_, rank_[i], options[0], options[1]);
+      if (out.settled()) return;
+    }
+  }
+
+ private:
+  struct Bounds {
+    Time start = 0;         // lb of the start
+    Time end = 0;           // lb of the end
+    Time latest_start = 0;  // ub of the start
+    bool operator==(const Bounds&) const = default;
+  };
+
+  Time LargestSetup(size_t i) const { return largest_setup_->empty() ? 0 : (*largest_setup_)[i]; }
+  Time Reach(size_t i) const { return now_[i].end + LargestSetup(i); }
+  Bounds Read(const PartialOrderSchedule& pos, size_t i) const {
+    const ActivityId a = r_->activities[i];
+    return {pos.lb(StartOf(a)), pos.lb(EndOf(a)), pos.ub(StartOf(a))};
+  }
+  void Sort() {
+    SortFromLast(order_, now_.size(), [&](int a, int b) {
+      return now_[a].start != now_[b].start ? now_[a].start < now_[b].start : a < b;
+    });
+  }
+
+  void Rebuild(const PartialOrderSchedule& pos) {
+    const size_t n = r_->activities.size();
+    fresh_ = false;
+    now_.resize(n);
+    dirty_.assign(n, 1);
+    rank_.assign(n, 0);
+    partner_.assign(n, -1);
+    moved_flag_.assign(n, 0);
+    moved_.clear();
+    span_ = 0;
+    for (size_t i = 0; i < n; ++i) {
+      now_[i] = Read(pos, i);
+      span_ = std::max(span_, Reach(i) - now_[i].start);
+    }
+    Sort();
+  }
+
+  // Re-reads the moved activities, re-sorts, and marks the rows they can affect.
+  void Update(const PartialOrderSchedule& pos) {
+    changes_.clear();
+    bool resort = false;
+    for (int m : moved_) {
+      const size_t i = static_cast<size_t>(m);
+      moved_flag_[i] = 0;
+      const Bounds b = Read(pos, i);
+      if (b == now_[i]) continue;
+      changes_.push_back({now_[i].start, b.start});
+      resort = resort || b.start != now_[i].start;
+      now_[i] = b;
+      span_ = std::max(span_, Reach(i) - b.start);
+      dirty_[i] = 1;
+    }
+    moved_.clear();
+    if (resort) Sort();
+    auto start_of = [&](int a) { return now_[static_cast<size_t>(a)].start; };
+    // When marking would visit more rows than there are, every row is marked: the
+    // rows are ranked lazily anyway, as far as the scan goes.
+    int64_t budget = static_cast<int64_t>(order_.size());
+    // A row [start_i, reach_i) that held, or now holds, a moved start x.
+    auto mark_around = [&](Time x) {
+      auto it = std::lower_bound(order_.begin(), order_.end(), x - span_,
+                                 [&](int a, Time t) { return start_of(a) < t; });
+      for (; it != order_.end() && start_of(*it) <= x && --budget > 0; ++it) {
+        if (Reach(static_cast<size_t>(*it)) > x) dirty_[static_cast<size_t>(*it)] = 1;
+      }
+    };
+    for (const auto& [old_start, new_start] : changes_) {
+      mark_around(old_start);
+      if (new_start != old_start) mark_around(new_start);
+      if (budget <= 0) {
+        std::fill(dirty_.begin(), dirty_.end(), 1);
+        return;
+      }
+    }
+  }
+
+  // Ranks the row at position p of the order; false when the deadline passed. The
+  // test is UnaryPairConflicts' and the rank RankUrgency's, from the bounds at hand.
+  bool RankRow(size_t p, ConflictSet& out) {
+    const size_t i = static_cast<size_t>(order_[p]);
+    const Bounds x = now_[i];
+    const Time reach = Reach(i);
+    const size_t class_i = classes_ > 0 ? static_cast<size_t>(r_->setup_class[i]) : 0;
+    partner_[i] = -1;
+    for (size_t q = p + 1; q < order_.size(); ++q) {
+      const size_t j = static_cast<size_t>(order_[q]);
+      const Bounds& y = now_[j];
+      if (y.start >= reach) break;
+      if (out.PastDeadline(pairs_)) return false;
+      Time setup_xy = 0;
+      Time setup_yx = 0;
+      if (classes_ > 0) {
+        const size_t class_j = static_cast<size_t>(r_->setup_class[j]);
+        setup_xy = setup_[class_i * classes_ + class_j];
+        setup_yx = setup_[class_j * classes_ + class_i];
+      }
+      if (x.end + setup_xy <= y.start || y.end + setup_yx <= x.start) continue;
+      const Time ij = y.latest_start - x.end - setup_xy;
+      const Time ji = x.latest_start - y.end - setup_yx;
+      const Time rank = UrgencyOf(*out.context, index_, std::max(ij, ji), (ij >= 0) + (ji >= 0));
+      if (partner_[i] < 0 || rank < rank_[i]) {
+        partner_[i] = static_cast<int>(j);
+        rank_[i] = rank;
+      }
+    }
+    dirty_[i] = 0;
+    return true;
+  }
+
+  const UnaryResource* r_;
+  int index_;
+  const std::vector<Time>* largest_setup_;
+  bool fresh_ = true;
+  Time span_ = 0;                // no row reaches further than this past its start
+  std::vector<Bounds> now_;      // by activity index, as last read
+  std::vector<int> order_;       // by (earliest start, index)
+  std::vector<uint8_t> dirty_;   // the row must be ranked again
+  std::vector<Time> rank_;       // the row's least rank
+  std::vector<int> partner_;     // the row's first pair of that rank, or -1: no conflict
+  std::vector<uint8_t> moved_flag_;
+  std::vector<int> moved_;
+  std::vector<std::pair<Time, Time>> changes_;  // (earliest start before, after)
+  int64_t pairs_ = 0;
+  size_t classes_ = 0;           // setup classes (0: no setups)
+  std::vector<Time> setup_;      // [class * classes_ + class]
+};
+
+// The unary trackers of a pass, fed from the schedule's change log.
+class UnaryTrackers {
+ public:
+  UnaryTrackers(const Model& model, const std::vector<std::vector<Time>>& largest_setups) {
+    resources_.reserve(model.unary_resources.size());
+    members_.resize(model.activities.size());
+    for (size_t r = 0; r < model.unary_resources.size(); ++r) {
+      resources_.emplace_back(model.unary_resources[r], static_cast<int>(r), largest_setups[r]);
+      const auto& activities = model.unary_resources[r].activities;
+      for (size_t i = 0; i < activities.size(); ++i) {
+        members_[static_cast<size_t>(activities[i])].push_back({static_cast<int>(r), static_cast<int>(i)});
+      }
+    }
+  }
+  // Reads the change log of `pos` (which must be on) into the trackers.
+  void Sync(PartialOrderSchedule& pos) {
+    if (pos.TakeChanges(changed_)) {
+      for (UnaryConflicts& r : resources_) r.MoveAll();
+      return;
+    }
+    for (PointId p : changed_) {
+      if (p == kOrigin) continue;
+      for (const auto& [r, i] : members_[static_cast<size_t>(ActivityOf(p))]) {
+        resources_[static_cast<size_t>(r)].Moved(i);
+      }
+    }
+  }
+  std::vector<UnaryConflicts>& resources() { return resources_; }
+
+ private:
+  std::vector<UnaryConflicts> resources_;
+  std::vector<std::vector<std::pair<int, int>>> members_;  // by activity: (resource, index)
+  std::vector<PointId> changed_;
+};
 
 // Contention peaks of the earliest-start profile and Minimal Critical Sets sampled
 // from them (Cesta, Oddi & Smith 2002, sec. 3). Peak members sorted by decreasing
@@ -353,13 +629,19 @@ void CollectReservoir(const PartialOrderSchedule& pos, const Reservoir& r, int i
   }
 }
 
+// Every conflict into `out`; with `unary` (one per unary resource, for a ranked `out`),
+// the unary conflicts come from those trackers.
 void CollectAll(const PartialOrderSchedule& pos, McsSampling sampling,
                 const std::vector<std::vector<Time>>& largest_setups, Scratch& scratch,
-                ConflictSet& out) {
+                ConflictSet& out, std::vector<UnaryConflicts>* unary = nullptr) {
   out.Clear();
   const Model& model = pos.model();
   for (size_t r = 0; r < model.unary_resources.size() && !out.settled(); ++r) {
-    CollectUnary(pos, model.unary_resources[r], static_cast<int>(r), largest_setups[r], scratch, out);
+    if (unary != nullptr) {
+      (*unary)[r].Collect(pos, out);
+    } else {
+      CollectUnary(pos, model.unary_resources[r], static_cast<int>(r), largest_setups[r], scratch, out);
+    }
   }
   for (size_t r = 0; r < model.cumulative_resources.size() && !out.settled(); ++r) {
     CollectCumulative(pos, model.cumulative_resources[r], CumulativeIndex(model, r), sampling,
@@ -372,42 +654,6 @@ void CollectAll(const PartialOrderSchedule& pos, McsSampling sampling,
     CollectReservoir(pos, model.reservoirs[r], ReservoirIndex(model, r), scratch, out);
     if (out.size() > 0) return;
   }
-}
-
-Time Slack(const PartialOrderSchedule& pos, const Precedence& p) {
-  return pos.ub(p.to) - pos.lb(p.from) - p.lag;
-}
-
-// 0 when no option of the conflict is feasible, else 1.
-Time RankFeasible(const RankContext& context, int, const Precedence* first, const Precedence* last) {
-  for (const Precedence* p = first; p != last; ++p) {
-    if (Slack(*context.pos, *p) >= 0) return 1;
-  }
-  return 0;
-}
-
-// Most constrained conflict: the one whose best ordering keeps the least slack; one
-// with a single feasible ordering comes first (Cesta et al. 2002, sec. 4).
-Time RankUrgency(const RankContext& context, int resource, const Precedence* first, const Precedence* last) {
-  Time best = std::numeric_limits<Time>::min();
-  int feasible = 0;
-  for (const Precedence* p = first; p != last; ++p) {
-    const Time slack = Slack(*context.pos, *p);
-    if (slack >= 0) ++feasible;
-    best = std::max(best, slack);
-  }
-  if (feasible == 1) return kForced;
-  // Where unary orderings anchor cumulative uses (the arm and the carried legs),
-  // conflicts of a capacity above one go first: levelled by use orderings, they
-  // keep the arm from committing to orders that cross more legs than the capacity
-  // holds, a dead end the lookahead below cannot always see (measured: 11 of 50
-  // generated robot scenarios solved without this, 50 of 50 with it). Capacity one
-  // needs no such priority: PostImpliedUseOrders settles it with each arm order.
-  const Model& model = context.pos->model();
-  if (context.lookahead && !IsUnary(model, resource) && CumulativeCapacity(model, resource) > 1) {
-    return kForced + 1;
-  }
-  return best;
 }
 
 // Whether some Minimal Critical Set of a cumulative resource has no feasible ordering
@@ -431,17 +677,20 @@ bool CumulativeDeadEnd(const PartialOrderSchedule& pos, McsSampling sampling, Sc
   // end already.
   // Only uses whose latest start comes before some use's earliest end can be in such a
   // pair: sorted by latest start, each use's partners are a prefix of them.
-  auto& latest_first = scratch.order;
-  for (const CumulativeResource& r : model.cumulative_resources) {
+  if (scratch.latest_first.size() < model.cumulative_resources.size()) {
+    scratch.latest_first.resize(model.cumulative_resources.size());
+  }
+  for (size_t ri = 0; ri < model.cumulative_resources.size(); ++ri) {
+    const CumulativeResource& r = model.cumulative_resources[ri];
     const size_t n = r.uses.size();
+    std::vector<int>& latest_first = scratch.latest_first[ri];
     auto must_overlap = [&](size_t a, size_t b) {
       const ResourceUse& x = r.uses[a];
       const ResourceUse& y = r.uses[b];
       return pos.ub(y.from) - pos.lb(x.to) < 0 && pos.ub(x.from) - pos.lb(y.to) < 0;
     };
-    latest_first.resize(n);
-    for (size_t u = 0; u < n; ++u) latest_first[u] = static_cast<int>(u);
-    std::sort(latest_first.begin(), latest_first.end(), [&](int a, int b) {
+    // From the order of the last call: few latest starts move between two.
+    SortFromLast(latest_first, n, [&](int a, int b) {
       return pos.ub(r.uses[a].from) != pos.ub(r.uses[b].from) ? pos.ub(r.uses[a].from) < pos.ub(r.uses[b].from) : a < b;
     });
     for (size_t a = 0; a < n; ++a) {
@@ -566,6 +815,13 @@ EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, P
       lookahead ? CalcAnchoredUses(model) : std::vector<std::vector<AnchoredUse>>();
   std::vector<int> implied;
   const std::vector<std::vector<Time>> largest_setups = CalcLargestSetups(model);
+  UnaryTrackers unary(model, largest_setups);
+  // The trackers follow what each step moves through the network's change log.
+  struct LogScope {
+    PartialOrderSchedule& pos;
+    explicit LogScope(PartialOrderSchedule& p) : pos(p) { pos.LogChanges(true); }
+    ~LogScope() { pos.LogChanges(false); }
+  } log_scope(schedule);
   Scratch scratch;
   ConflictSet conflicts;
   ConflictSet probe;
@@ -591,7 +847,8 @@ EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, P
         std::chrono::steady_clock::now() >= options.deadline) {
       return out_of_time();
     }
-    CollectAll(schedule, options.sampling, largest_setups, scratch, conflicts);
+    unary.Sync(schedule);
+    CollectAll(schedule, options.sampling, largest_setups, scratch, conflicts, &unary.resources());
     if (conflicts.timed_out) return out_of_time();
     if (conflicts.size() == 0) {
       result.solved = true;

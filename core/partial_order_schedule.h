@@ -36,6 +36,9 @@ class PartialOrderSchedule {
   bool Post(const Precedence& precedence, int with = -1);
   /// Lowers the horizon (TemporalNetwork::TightenHorizon); false when it cannot be met.
   bool TightenHorizon(Time horizon) { return network_.TightenHorizon(horizon); }
+  /// The network's change log (TemporalNetwork::LogChanges, TakeChanges).
+  void LogChanges(bool on) { network_.LogChanges(on); }
+  bool TakeChanges(std::vector<PointId>& points) { return network_.TakeChanges(points); }
   int num_posted() const { return static_cast<int>(posted_.size()); }
   const Precedence& posted(int i) const { return posted_[i].precedence; }
   /// Every solver precedence, in posted() order.

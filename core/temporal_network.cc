@@ -32,6 +32,29 @@ void TemporalNetwork::Record(PointId p) {
   trail_.push_back({p, lb_[p], ub_[p]});
 }
 
+void TemporalNetwork::LogChanges(bool on) {
+  logging_ = on;
+  changed_all_ = on;
+  changed_.clear();
+}
+
+bool TemporalNetwork::TakeChanges(std::vector<PointId>& points) {
+  points.clear();
+  if (changed_all_) {
+    changed_all_ = false;
+    changed_.clear();
+    return true;
+  }
+  points.swap(changed_);
+  return false;
+}
+
+// The trail holds each point whose bounds the last propagation changed, once.
+void TemporalNetwork::LogTrail() {
+  if (!logging_ || changed_all_) return;
+  for (const Change& c : trail_) changed_.push_back(c.point);
+}
+
 void TemporalNetwork::Rollback() {
   for (auto it = trail_.rbegin(); it != trail_.rend(); ++it) {
     lb_[it->point] = it->lb;
@@ -143,6 +166,7 @@ bool TemporalNetwork::TightenHorizon(Time horizon) {
     Rollback();
     return false;
   }
+  LogTrail();
   trail_.clear();
   horizon_ = horizon;
   return true;
@@ -174,6 +198,7 @@ EdgeId TemporalNetwork::Post(PointId from, PointId to, Time distance) {
   ++stamp_;
   trail_.clear();
   if (PropagateUpper(e) && PropagateLower(e)) {
+    LogTrail();
     trail_.clear();
     return e;
   }
@@ -224,6 +249,8 @@ void TemporalNetwork::Retract(std::span<const EdgeId> edges) {
     --num_live_edges_;
   }
   RecomputeAll();
+  changed_all_ = logging_;
+  changed_.clear();
 }
 
 // Label-correcting shortest paths from the origin (ub) and to it (lb), from the

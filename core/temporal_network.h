@@ -45,6 +45,14 @@ class TemporalNetwork {
   /// A horizon above the current one is ignored.
   bool TightenHorizon(Time horizon);
 
+  /// Turns the change log on (cleared, and every point counts as changed) or off.
+  /// While on, the points whose bounds a Post or TightenHorizon changes are logged,
+  /// and a Retract counts as a change of every point.
+  void LogChanges(bool on);
+  /// Moves the points logged since the last call into `points` (replacing what it
+  /// held); returns true instead when every point may have changed.
+  bool TakeChanges(std::vector<PointId>& points);
+
   /// Earliest time of `p`: the earliest-start schedule is all the lbs.
   Time lb(PointId p) const { return lb_[p]; }
   /// Latest time of `p`.
@@ -108,6 +116,12 @@ class TemporalNetwork {
   size_t ring_size_ = 0;
   std::vector<uint32_t> recorded_stamp_;
   uint32_t stamp_ = 1;
+
+  // The change log (LogChanges).
+  void LogTrail();
+  bool logging_ = false;
+  bool changed_all_ = false;
+  std::vector<PointId> changed_;
 };
 
 /// Builds the network of `model`: the origin, the two points of every activity in

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -378,6 +380,135 @@ TEST(EstaProperty, RandomizedPassIsDeterministic) {
     EXPECT_EQ(first.EarliestSchedule().start, second.EarliestSchedule().start) << "seed " << seed;
     EXPECT_TRUE(ValidateSchedule(model, first.EarliestSchedule()).valid) << "seed " << seed;
   }
+}
+
+// A job shop with setup times drawn from `seed`: 2-3 machines, 4-9 jobs of 1-3
+// operations, setups by class as distances on a line (so the triangle inequality
+// holds), release times, and now and then a maximal lag between two operations of a job.
+Model MakeRandomSetupShop(uint64_t seed) {
+  Prng prng(Prng::DeriveSeed(seed, 77));
+  Model model;
+  model.name = "setup-shop";
+  const int machines = static_cast<int>(prng.UniformInt(2, 3));
+  const int classes = static_cast<int>(prng.UniformInt(1, 4));
+  std::vector<Time> place(static_cast<size_t>(classes));
+  for (Time& x : place) x = prng.UniformInt(0, 12);
+  model.unary_resources.resize(static_cast<size_t>(machines));
+  for (int m = 0; m < machines; ++m) {
+    UnaryResource& r = model.unary_resources[static_cast<size_t>(m)];
+    r.name = "m" + std::to_string(m);
+    r.setup_matrix.assign(static_cast<size_t>(classes), std::vector<Time>(static_cast<size_t>(classes)));
+    for (int a = 0; a < classes; ++a) {
+      for (int b = 0; b < classes; ++b) {
+        r.setup_matrix[static_cast<size_t>(a)][static_cast<size_t>(b)] =
+            std::abs(place[static_cast<size_t>(a)] - place[static_cast<size_t>(b)]);
+      }
+    }
+  }
+  const int jobs = static_cast<int>(prng.UniformInt(4, 9));
+  for (int j = 0; j < jobs; ++j) {
+    const int ops = static_cast<int>(prng.UniformInt(1, 3));
+    ActivityId previous = -1;
+    for (int o = 0; o < ops; ++o) {
+      const ActivityId a = model.AddActivity("j" + std::to_string(j) + "." + std::to_string(o),
+                                             prng.UniformInt(1, 9));
+      UnaryResource& r = model.unary_resources[static_cast<size_t>(prng.UniformInt(0, machines - 1))];
+      r.activities.push_back(a);
+      r.setup_class.push_back(static_cast<int>(prng.UniformInt(0, classes - 1)));
+      if (previous < 0) {
+        model.AddPrecedence(kOrigin, StartOf(a), prng.UniformInt(0, 15));
+      } else if (prng.Bernoulli(0.2)) {
+        model.AddConstraint(EndOf(previous), StartOf(a), 0, prng.UniformInt(20, 60));
+      } else {
+        model.AddPrecedence(EndOf(previous), StartOf(a));
+      }
+      previous = a;
+    }
+  }
+  model.horizon = 400;
+  return model;
+}
+
+// ESTA's choice written as a full scan over CalcResourceConflicts: the first conflict of
+// least rank (a single feasible ordering first, then the least of each conflict's
+// largest slack), resolved by its feasible ordering of most slack that posts. Returns
+// the precedences posted, in order; `solved` says whether it levelled every conflict.
+std::vector<Precedence> RunFullScanEsta(PartialOrderSchedule& pos, bool* solved) {
+  auto slack = [&](const Precedence& p) { return pos.ub(p.to) - pos.lb(p.from) - p.lag; };
+  std::vector<Precedence> posted;
+  for (;;) {
+    const std::vector<ResourceConflict> conflicts = CalcResourceConflicts(pos, McsSampling::kLinear);
+    if (conflicts.empty()) {
+      *solved = true;
+      return posted;
+    }
+    size_t chosen = 0;
+    Time chosen_rank = 0;
+    for (size_t c = 0; c < conflicts.size(); ++c) {
+      Time best = std::numeric_limits<Time>::min();
+      int feasible = 0;
+      for (const Precedence& p : conflicts[c].options) {
+        best = std::max(best, slack(p));
+        feasible += slack(p) >= 0;
+      }
+      const Time rank = feasible == 1 ? std::numeric_limits<Time>::min() : best;
+      if (c == 0 || rank < chosen_rank) {
+        chosen = c;
+        chosen_rank = rank;
+      }
+    }
+    std::vector<std::pair<Time, size_t>> ranked;
+    const std::vector<Precedence>& options = conflicts[chosen].options;
+    for (size_t o = 0; o < options.size(); ++o) {
+      if (slack(options[o]) >= 0) ranked.push_back({-slack(options[o]), o});
+    }
+    std::sort(ranked.begin(), ranked.end());
+    bool any = false;
+    for (const auto& [negative_slack, o] : ranked) {
+      if (!pos.Post(options[o])) continue;
+      posted.push_back(options[o]);
+      any = true;
+      break;
+    }
+    if (!any) {
+      *solved = false;
+      return posted;
+    }
+  }
+}
+
+// The pass keeps each unary resource's conflicts from step to step instead of scanning
+// them all; it must post exactly what a full scan chooses, in the same order.
+TEST(EstaProperty, PassPostsWhatAFullScanChooses) {
+  int dead_ends = 0;
+  int64_t steps = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    const Model model = MakeRandomSetupShop(seed);
+    StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(model);
+    if (!made.ok()) continue;
+    PartialOrderSchedule reference = *made;
+    PartialOrderSchedule pass = *made;
+    bool solved = false;
+    const std::vector<Precedence> expected = RunFullScanEsta(reference, &solved);
+    const EstaResult result = RunEsta(pass, EstaOptions(), nullptr);
+    ASSERT_EQ(result.solved, solved) << "seed " << seed << ": " << result.dead_end;
+    const std::vector<Precedence> got = pass.AllPosted();
+    ASSERT_EQ(got.size(), expected.size()) << "seed " << seed;
+    for (size_t k = 0; k < got.size(); ++k) {
+      EXPECT_EQ(got[k].from, expected[k].from) << "seed " << seed << ", precedence " << k;
+      EXPECT_EQ(got[k].to, expected[k].to) << "seed " << seed << ", precedence " << k;
+      EXPECT_EQ(got[k].lag, expected[k].lag) << "seed " << seed << ", precedence " << k;
+    }
+    dead_ends += !solved;
+    steps += static_cast<int64_t>(got.size());
+    if (solved) {
+      EXPECT_TRUE(ValidateSchedule(model, pass.EarliestSchedule()).valid) << "seed " << seed;
+    }
+  }
+  // The family reaches both outcomes and takes real steps.
+  EXPECT_GT(dead_ends, 0);
+  EXPECT_LT(dead_ends, 300);
+  EXPECT_GT(steps, 1000);
 }
 
 // The step limit stops a pass and says so.

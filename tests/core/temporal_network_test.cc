@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <random>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -411,6 +412,48 @@ TEST(TemporalNetworkTest, RetractRestoresBoundsAndReusesIds) {
   EXPECT_EQ(net.num_edges(), 0);
   EXPECT_EQ(net.lb(b), 0);
   EXPECT_EQ(net.ub(a), 100);
+}
+
+// The change log names exactly the points whose bounds moved since it was last taken:
+// posts that move them, none for a refused post; a retraction counts as everything.
+TEST(TemporalNetworkTest, ChangeLogNamesEveryMovedPoint) {
+  std::mt19937_64 prng(11);
+  TemporalNetwork net(200);
+  for (int p = 0; p < 30; ++p) net.AddPoint();
+  std::vector<PointId> changed;
+  EXPECT_FALSE(net.TakeChanges(changed)) << "off: nothing is logged";
+  net.LogChanges(true);
+  EXPECT_TRUE(net.TakeChanges(changed)) << "turned on, every point counts as changed";
+  std::vector<EdgeId> posted;
+  int moved_posts = 0;
+  for (int step = 0; step < 300; ++step) {
+    std::vector<Time> lb(31), ub(31);
+    for (PointId p = 0; p < 31; ++p) {
+      lb[p] = net.lb(p);
+      ub[p] = net.ub(p);
+    }
+    const PointId from = static_cast<PointId>(prng() % 31);
+    const PointId to = static_cast<PointId>((from + 1 + prng() % 30) % 31);
+    const EdgeId e = net.Post(from, to, static_cast<Time>(prng() % 40) - 15);
+    if (e != kNoEdge) posted.push_back(e);
+    ASSERT_FALSE(net.TakeChanges(changed));
+    std::vector<PointId> expected;
+    for (PointId p = 0; p < 31; ++p) {
+      if (net.lb(p) != lb[p] || net.ub(p) != ub[p]) expected.push_back(p);
+    }
+    std::sort(changed.begin(), changed.end());
+    EXPECT_EQ(changed, expected) << "step " << step;
+    moved_posts += !expected.empty();
+  }
+  EXPECT_GT(moved_posts, 20);
+  net.Retract(std::span<const EdgeId>(posted.data(), 1));
+  EXPECT_TRUE(net.TakeChanges(changed));
+  EXPECT_FALSE(net.TakeChanges(changed));
+  EXPECT_TRUE(changed.empty());
+  net.LogChanges(false);
+  net.Post(kOrigin, 5, 1);
+  EXPECT_FALSE(net.TakeChanges(changed));
+  EXPECT_TRUE(changed.empty());
 }
 
 TEST(TemporalNetworkTest, PostIntervalIsAllOrNothing) {
