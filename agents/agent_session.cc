@@ -317,6 +317,7 @@ proto::Envelope AgentSession::Cycle(const proto::Observation& observation) {
     *reply->add_commands() = std::move(command);
   }
   const auto& repairs = agent_->report().repairs;
+  const bool repaired = repairs_sent_ < repairs.size();
   for (; repairs_sent_ < repairs.size(); ++repairs_sent_) {
     proto::RepairRecord* repair = reply->add_repairs();
     *repair = repairs[repairs_sent_];
@@ -328,8 +329,13 @@ proto::Envelope AgentSession::Cycle(const proto::Observation& observation) {
   reply->set_failed(agent_->failed());
   reply->set_failure(agent_->failure());
   if (const core::Time wake = agent_->CalcNextWake(seen.time()); wake >= 0) reply->set_next_start(wake + offset_);
-  // The plan's reservations changed: published again (a lone rover has nobody to tell).
-  if (problem_.rovers.size() > 1) {
+  // A repair after an event (not after the others' reservations it was just told, nor
+  // after a small deviation of its own) changed the plan's reservations: published
+  // again (a lone rover has nobody to tell). A rover that yielded holds the others'
+  // already. Publishing every change, also what propagation or a deviation's repair
+  // moved, fed repairs back and forth between rovers: a fault-free 4-rover fleet ran
+  // 54% over its plan (13251 planned, 20452 run), and merged with later plans one stalled.
+  if (problem_.rovers.size() > 1 && repaired && seen.events_size() > 0 && !observation.has_reservations()) {
     std::vector<proto::FacilityReservation> now = CalcReservations();
     auto same = [](const proto::FacilityReservation& a, const proto::FacilityReservation& b) {
       return a.SerializeAsString() == b.SerializeAsString();

@@ -46,7 +46,7 @@ TEST(TraceHash, LabSingleWithItsEventsFile) {
 
 TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "5262b724722b1947"); }
 
-TEST(TraceHash, LunarOxygenFleet) { EXPECT_EQ(HashOf(Load("lunar-oxygen-fleet")), "5f8366052e542746"); }
+TEST(TraceHash, LunarOxygenFleet) { EXPECT_EQ(HashOf(Load("lunar-oxygen-fleet")), "da1ad3dc24271486"); }
 
 TEST(TraceHash, ThreeRoverGenerated) { EXPECT_EQ(HashOf(ThreeRovers()), "920d841e2b51b327"); }
 
