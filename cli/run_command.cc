@@ -579,7 +579,7 @@ void AddRunCommands(CLI::App& app) {
                   "Where the agents run: inproc (this thread), threads (a pool), processes (one per rover, over TCP)")
       ->check(CLI::IsMember({"inproc", "threads", "processes"}));
   run->add_option("--threads", flags->threads, "Threads of the pool with --agents threads (default: one per core)")
-      ->check(CLI::PositiveNumber);
+      ->check(WholeNumberIn(1, 1024));
   run->callback([flags] { throw CLI::RuntimeError(RunMission(*flags)); });
 
   auto coordinator_flags = std::make_shared<RunFlags>();

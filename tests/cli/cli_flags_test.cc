@@ -82,7 +82,7 @@ const std::vector<BadFlagCase> kCases = {
     {{"run"}, "roverloop run: SCENARIO is required"},
     {{"run", "{scenario}", "--dispatch", "fastest"}, "roverloop run: --dispatch: fastest not in {auction,round-robin,central}"},
     {{"run", "{scenario}", "--agents", "cloud"}, "roverloop run: --agents: cloud not in {inproc,threads,processes}"},
-    {{"run", "{scenario}", "--threads", "0"}, "roverloop run: --threads: '0': must be a finite number in (0, 1e+15]"},
+    {{"run", "{scenario}", "--threads", "0"}, "roverloop run: --threads: '0': must be a whole number in [1, 1024]"},
     {{"run", "{scenario}", "--join-timeout", "0"}, "roverloop run: --join-timeout: '0': must be a finite number in (0, 1e+15]"},
     {{"run", "{scenario}", "--rejoin-wait", "-1"}, "roverloop run: --rejoin-wait: '-1': must be a finite number in [0, 1e+15]"},
     {{"run", "{scenario}", "--events", "/nonexistent.textproto"},
