@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <tuple>
 #include <utility>
 
 namespace roverloop::agents {
@@ -44,8 +45,7 @@ std::vector<Placed> PlaceReservations(const std::vector<GhostActivity>& ghosts, 
     if (live(g, GhostActivity::Kind::kFacility)) breakdowns.push_back(g);
   }
   auto by_start = [&](size_t a, size_t b) {
-    return std::pair(ghosts[a].facility, ghosts[a].from) < std::pair(ghosts[b].facility, ghosts[b].from) ||
-           (std::pair(ghosts[a].facility, ghosts[a].from) == std::pair(ghosts[b].facility, ghosts[b].from) && a < b);
+    return std::tuple(ghosts[a].facility, ghosts[a].from, a) < std::tuple(ghosts[b].facility, ghosts[b].from, b);
   };
   std::sort(reservations.begin(), reservations.end(), by_start);
   std::sort(breakdowns.begin(), breakdowns.end(), by_start);

@@ -17,61 +17,14 @@
 #include "core/robot_model.h"
 #include "core/validator.h"
 #include "tests/core/exact_robot_search.h"
+#include "tests/core/random_fleet.h"
 
 namespace roverloop::core {
 namespace {
 
 using exact::FillTravel;
-
-RoverSpec MakeRover(const std::string& name, int depot) {
-  RoverSpec rover;
-  rover.name = name;
-  rover.depot = depot;
-  rover.load_duration = 2;
-  rover.unload_duration = 2;
-  rover.capacity = 1;
-  rover.battery_capacity = 100;
-  rover.usage_threshold = 1.0;
-  rover.initial_level = 100;
-  return rover;
-}
-
-RobotProblem MakeRandomProblem(uint64_t seed, int rovers, int jobs, int facilities, bool energy) {
-  Prng prng(seed);
-  RobotProblem problem;
-  const int sites = rovers + facilities + 2;
-  for (int s = 0; s < sites; ++s) {
-    problem.sites.push_back({"s" + std::to_string(s), static_cast<double>(prng.UniformInt(0, 30)),
-                             static_cast<double>(prng.UniformInt(0, 30))});
-  }
-  for (int f = 0; f < facilities; ++f) problem.facilities.push_back({"f" + std::to_string(f), rovers + f});
-  for (int j = 0; j < jobs; ++j) {
-    RobotJob job;
-    job.name = "j" + std::to_string(j);
-    job.origin = static_cast<int>(prng.UniformInt(0, sites - 1));
-    job.destination = static_cast<int>(prng.UniformInt(0, sites - 1));
-    job.release = prng.Bernoulli(0.3) ? prng.UniformInt(0, 20) : 0;
-    const int first = static_cast<int>(prng.UniformInt(0, facilities - 1));
-    job.operations.push_back({first, prng.UniformInt(5, 25)});
-    if (facilities > 1 && prng.Bernoulli(0.5)) job.operations.push_back({(first + 1) % facilities, prng.UniformInt(5, 25)});
-    problem.jobs.push_back(job);
-  }
-  for (int r = 0; r < rovers; ++r) {
-    RoverSpec rover = MakeRover("r" + std::to_string(r), r);
-    if (energy) {
-      rover.energy_per_load = rover.energy_per_unload = 10;
-      rover.battery_capacity = 60;
-      rover.initial_level = 60;
-      rover.usage_threshold = 0.9;
-      rover.charge_rate = 1;
-      rover.capacity = static_cast<int>(prng.UniformInt(1, 2));
-      rover.energy_per_metre = 0.5;
-    }
-    problem.rovers.push_back(rover);
-  }
-  FillTravel(problem);
-  return problem;
-}
+using fleet_test::MakeRandomProblem;
+using fleet_test::MakeRover;
 
 // The bound never exceeds a schedule that satisfies every constraint: the joint plan
 // of SolveFleet (checked by the validator) and the ESTA plan of every assignment
@@ -83,7 +36,7 @@ TEST(FleetLowerBound, NeverExceedsAFeasiblePlanOnTinyFleets) {
     for (bool final_delivery : {true, false}) {
       const bool energy = seed % 2 == 0;
       const int rovers = seed % 3 == 0 ? 1 : 2;
-      const RobotProblem problem = MakeRandomProblem(seed, rovers, 3, 2, energy);
+      const RobotProblem problem = MakeRandomProblem(seed, rovers, 3, 2, {.releases = true, .energy = energy});
       const FleetLowerBound bound = CalcFleetLowerBound(problem, final_delivery);
       EXPECT_EQ(bound.makespan, std::max({bound.job_chain, bound.facility, bound.arm_work, bound.energy,
                                           bound.makespan}));

@@ -16,54 +16,14 @@
 #include "core/robot_problem.h"
 #include "core/validator.h"
 #include "tests/core/exact_robot_search.h"
+#include "tests/core/random_fleet.h"
 
 namespace roverloop::core {
 namespace {
 
 using exact::FillTravel;
-
-RoverSpec MakeRover(const std::string& name, int depot) {
-  RoverSpec rover;
-  rover.name = name;
-  rover.depot = depot;
-  rover.load_duration = 2;
-  rover.unload_duration = 2;
-  rover.capacity = 1;
-  rover.battery_capacity = 100;
-  rover.usage_threshold = 1.0;
-  rover.initial_level = 100;
-  return rover;
-}
-
-// A random problem: `sites` sites in a 30 x 30 square, the first `facilities` of them
-// after the depots each with a facility, `jobs` jobs of 1-2 operations between random
-// sites, `rovers` rovers each at its own depot (sites 0..rovers-1).
-RobotProblem MakeRandomProblem(uint64_t seed, int rovers, int jobs, int facilities) {
-  Prng prng(seed);
-  RobotProblem problem;
-  problem.name = "random-" + std::to_string(seed);
-  const int sites = rovers + facilities + 2;
-  for (int s = 0; s < sites; ++s) {
-    problem.sites.push_back({"s" + std::to_string(s), static_cast<double>(prng.UniformInt(0, 30)),
-                             static_cast<double>(prng.UniformInt(0, 30))});
-  }
-  for (int f = 0; f < facilities; ++f) problem.facilities.push_back({"f" + std::to_string(f), rovers + f});
-  for (int j = 0; j < jobs; ++j) {
-    RobotJob job;
-    job.name = "j" + std::to_string(j);
-    job.origin = static_cast<int>(prng.UniformInt(0, sites - 1));
-    job.destination = static_cast<int>(prng.UniformInt(0, sites - 1));
-    const int first = static_cast<int>(prng.UniformInt(0, facilities - 1));
-    job.operations.push_back({first, prng.UniformInt(5, 25)});
-    if (facilities > 1 && prng.Bernoulli(0.5)) {
-      job.operations.push_back({(first + 1) % facilities, prng.UniformInt(5, 25)});
-    }
-    problem.jobs.push_back(job);
-  }
-  for (int r = 0; r < rovers; ++r) problem.rovers.push_back(MakeRover("r" + std::to_string(r), r));
-  FillTravel(problem);
-  return problem;
-}
+using fleet_test::MakeRandomProblem;
+using fleet_test::MakeRover;
 
 std::string Describe(const ValidationReport& report) {
   std::string text;
