@@ -10,12 +10,17 @@
 ///                                 in wall time and cpu_ms_per_iteration in process CPU
 ///                                 time (steadier on a loaded machine), the best makespan
 ///
+///   BM_GeneratedShopPass/<J>/<M>  one ESTA pass on a random J x M job shop (durations
+///                                 1..99, fixed seed; 200 x 50 is the scale of issue 10);
+///                                 counters as BM_EstaPass
+///
 /// ft10 is 10x10, la40 15x15 (225 operations), abz7 20x15, yn1 20x20.
 
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 #include <ctime>
+#include <vector>
 #include <cstdint>
 #include <string>
 
@@ -23,6 +28,7 @@
 #include "core/esta.h"
 #include "core/iflat.h"
 #include "core/partial_order_schedule.h"
+#include "core/random.h"
 
 namespace roverloop::core {
 namespace {
@@ -70,6 +76,54 @@ void BM_EstaPass(benchmark::State& state, const std::string& instance) {
   state.counters["precedences"] = static_cast<double>(steps);
   state.counters["makespan"] = static_cast<double>(makespan);
   state.counters["operations"] = static_cast<double>(model->activities.size());
+}
+
+// A J x M job shop: each job visits every machine once, in a random order.
+Model MakeGeneratedShop(int jobs, int machines) {
+  Prng prng(Prng::DeriveSeed(2026, 50));
+  Model model;
+  model.name = "generated-shop";
+  model.unary_resources.resize(static_cast<size_t>(machines));
+  for (int j = 0; j < jobs; ++j) {
+    std::vector<int> route(static_cast<size_t>(machines));
+    for (int m = 0; m < machines; ++m) route[static_cast<size_t>(m)] = m;
+    for (int m = machines - 1; m > 0; --m) std::swap(route[static_cast<size_t>(m)], route[static_cast<size_t>(prng.UniformInt(0, m))]);
+    ActivityId previous = -1;
+    for (int m : route) {
+      const ActivityId a = model.AddActivity("", prng.UniformInt(1, 99));
+      model.unary_resources[static_cast<size_t>(m)].activities.push_back(a);
+      if (previous >= 0) model.AddPrecedence(EndOf(previous), StartOf(a));
+      previous = a;
+    }
+  }
+  return model;
+}
+
+void BM_GeneratedShopPass(benchmark::State& state) {
+  const Model model = MakeGeneratedShop(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  StatusOr<PartialOrderSchedule> empty = PartialOrderSchedule::Make(model);
+  if (!empty.ok()) {
+    state.SkipWithError(empty.status().message().c_str());
+    return;
+  }
+  int64_t steps = 0;
+  Time makespan = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    PartialOrderSchedule pos = *empty;
+    state.ResumeTiming();
+    const EstaResult result = RunEsta(pos, EstaOptions(), nullptr);
+    if (!result.solved) {
+      state.SkipWithError(result.dead_end.c_str());
+      return;
+    }
+    steps = result.steps;
+    makespan = pos.CalcMakespan();
+    benchmark::DoNotOptimize(makespan);
+  }
+  state.counters["precedences"] = static_cast<double>(steps);
+  state.counters["makespan"] = static_cast<double>(makespan);
+  state.counters["operations"] = static_cast<double>(model.activities.size());
 }
 
 void BM_IflatIterations(benchmark::State& state, const std::string& instance) {
@@ -122,6 +176,7 @@ BENCHMARK_CAPTURE(BM_EstaPass, ft10, std::string("ft10"))->Unit(benchmark::kMill
 BENCHMARK_CAPTURE(BM_EstaPass, la40, std::string("la40"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EstaPass, abz7, std::string("abz7"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EstaPass, yn1, std::string("yn1"))->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeneratedShopPass)->Args({50, 20})->Args({200, 50})->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_IflatIterations, la40, std::string("la40"))->Unit(benchmark::kMillisecond);
 
 }  // namespace

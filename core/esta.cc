@@ -64,11 +64,16 @@ struct ConflictSet {
   }
   // A conflict of two options whose rank `r` is known (with a rank).
   void AddRankedPair(int resource_index, Time r, const Precedence& a, const Precedence& b) {
+    const Precedence pair[2] = {a, b};
+    AddRanked(resource_index, r, pair, pair + 2);
+  }
+  // A conflict of options [first, last) whose rank `r` is known (with a rank).
+  void AddRanked(int resource_index, Time r, const Precedence* first, const Precedence* last) {
     ++count;
     if (r >= best_rank) return;
     best_rank = r;
-    options.assign({a, b});
-    begin.assign({0, 2});
+    options.assign(first, last);
+    begin.assign({0, static_cast<int>(last - first)});
     resource.assign(1, resource_index);
   }
   // Reads the clock every 4096 calls; true once the deadline has passed.
@@ -117,6 +122,7 @@ struct Scratch {
   std::vector<Time> key_end;
   std::vector<int> active;
   std::vector<int> peak;
+  std::vector<int> merged;
   std::set<std::vector<int>> seen_mcs;
   std::vector<int> mcs;
 };
@@ -276,6 +282,7 @@ class UnaryConflicts {
 
   // Every activity as moved (the first step, and after a retraction).
   void MoveAll() { fresh_ = true; }
+
   // Activity `i` (an index into the resource's activities) may have moved.
   void Moved(int i) {
     if (fresh_ || moved_flag_[static_cast<size_t>(i)]) return;
@@ -292,16 +299,40 @@ class UnaryConflicts {
     } else if (!moved_.empty()) {
       Update(pos);
     }
+    // No row changed since the last full scan: its first row of least rank stands.
+    if (!touched_) {
+      if (best_ >= 0) Offer(static_cast<size_t>(best_), out);
+      return;
+    }
+    best_ = -1;
     for (size_t p = 0; p < order_.size(); ++p) {
       const size_t i = static_cast<size_t>(order_[p]);
       if (dirty_[i] && !RankRow(p, out)) return;
       if (partner_[i] < 0) continue;
-      const size_t j = static_cast<size_t>(partner_[i]);
-      Precedence options[2];
-      UnaryPairConflicts(*r_, i, j, now_[i].start, now_[i].end, now_[j].start, now_[j].end, options);
-      out.AddRankedPair(index_, rank_[i], options[0], options[1]);
-      if (out.settled()) return;
+      if (best_ < 0 || rank_[i] < rank_[static_cast<size_t>(best_)]) best_ = static_cast<int>(i);
+      Offer(i, out);
+      // Settled by this row: a rank at the least there is (kForced), so no later row
+      // of the resource ranks below it either, and best_ is the resource's.
+      if (out.settled()) {
+        touched_ = out.timed_out;
+        return;
+      }
     }
+    touched_ = false;
+  }
+
+ private:
+  // Offers row i's pair (it has one) to `out`, building its options only when they
+  // would be kept.
+  void Offer(size_t i, ConflictSet& out) const {
+    if (rank_[i] >= out.best_rank) {
+      ++out.count;
+      return;
+    }
+    const size_t j = static_cast<size_t>(partner_[i]);
+    Precedence options[2];
+    UnaryPairConflicts(*r_, i, j, now_[i].start, now_[i].end, now_[j].start, now_[j].end, options);
+    out.AddRankedPair(index_, rank_[i], options[0], options[1]);
   }
 
  private:
@@ -327,6 +358,7 @@ class UnaryConflicts {
   void Rebuild(const PartialOrderSchedule& pos) {
     const size_t n = r_->activities.size();
     fresh_ = false;
+    touched_ = true;
     now_.resize(n);
     dirty_.assign(n, 1);
     rank_.assign(n, 0);
@@ -351,6 +383,7 @@ class UnaryConflicts {
       const Bounds b = Read(pos, i);
       if (b == now_[i]) continue;
       changes_.push_back({now_[i].start, b.start});
+      touched_ = true;
       resort = resort || b.start != now_[i].start;
       now_[i] = b;
       span_ = std::max(span_, Reach(i) - b.start);
@@ -417,6 +450,8 @@ class UnaryConflicts {
   int index_;
   const std::vector<Time>* largest_setup_;
   bool fresh_ = true;
+  bool touched_ = true;          // some row may have changed since the last full scan
+  int best_ = -1;                // then: the first row of least rank, or -1: none
   Time span_ = 0;                // no row reaches further than this past its start
   std::vector<Bounds> now_;      // by activity index, as last read
   std::vector<int> order_;       // by (earliest start, index)
@@ -466,12 +501,24 @@ class UnaryTrackers {
   std::vector<PointId> changed_;
 };
 
+// The most urgent Minimal Critical Set of one cumulative resource (RankUrgency), found
+// while a scan ranks them otherwise: CumulativeDeadEnd's probe sweeps the schedule the
+// next step's CollectAll would sweep again, so the probe keeps this for it.
+struct CumulativeBest {
+  bool any = false;  // the resource has a conflict
+  Time rank = 0;
+  std::vector<Precedence> options;
+};
+
 // Contention peaks of the earliest-start profile and Minimal Critical Sets sampled
 // from them (Cesta, Oddi & Smith 2002, sec. 3). Peak members sorted by decreasing
 // demand make the first over-committing prefix from any index minimal: dropping any
-// member removes at least the demand of the last one added.
+// member removes at least the demand of the last one added. With `urgent`, the first
+// set of least RankUrgency is kept there as well.
 void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource& r, int index,
-                       McsSampling sampling, Scratch& scratch, ConflictSet& out) {
+                       McsSampling sampling, Scratch& scratch, ConflictSet& out,
+                       CumulativeBest* urgent = nullptr) {
+  if (urgent != nullptr) urgent->any = false;
   const size_t n = r.uses.size();
   auto& from = scratch.key_start;
   auto& to = scratch.key_end;
@@ -492,8 +539,6 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
   if (scratch.sorted_end.size() <= static_cast<size_t>(index)) scratch.sorted_end.resize(static_cast<size_t>(index) + 1);
   std::vector<int>& by_end = scratch.sorted_end[static_cast<size_t>(index)];
   SortFromLast(by_end, n, [&](int a, int b) { return to[a] != to[b] ? to[a] < to[b] : a < b; });
-  auto& active = scratch.active;
-  active.clear();
   scratch.seen_mcs.clear();
   int64_t demand = 0;
   size_t ended = 0;
@@ -508,14 +553,31 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
       std::sort(key.begin(), key.end());
       if (!scratch.seen_mcs.insert(key).second) return;
     }
+    const size_t first = out.options.size();
     for (int a : mcs) {
       for (int b : mcs) {
         if (a == b) continue;
         out.options.push_back({r.uses[a].to, r.uses[b].from, 0});
       }
     }
+    if (urgent != nullptr) {
+      const Time rank = RankUrgency(*out.context, index, out.options.data() + first,
+                                    out.options.data() + out.options.size());
+      if (!urgent->any || rank < urgent->rank) {
+        urgent->any = true;
+        urgent->rank = rank;
+        urgent->options.assign(out.options.begin() + static_cast<std::ptrdiff_t>(first), out.options.end());
+      }
+    }
     out.Close(index);
   };
+  // The peak's members by decreasing demand, kept from peak to peak: the uses that
+  // started since the last peak are sorted and merged in, those that ended dropped.
+  auto& peak = scratch.peak;
+  auto& started = scratch.active;
+  auto& merged = scratch.merged;
+  peak.clear();
+  started.clear();
   for (size_t k = 0; k < order.size(); ++k) {
     const Time t = from[order[k]];
     // Every use that ends by t started before it, so it was added already.
@@ -523,16 +585,19 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
       const int u = by_end[ended];
       if (r.uses[u].amount > 0 && to[u] > from[u]) demand -= r.uses[u].amount;
     }
-    active.push_back(order[k]);
+    started.push_back(order[k]);
     demand += r.uses[order[k]].amount;
     // Only the last use starting at t opens a peak, with all uses active at t.
     if (k + 1 < order.size() && from[order[k + 1]] == t) continue;
     if (demand <= r.capacity) continue;
-    active.erase(std::remove_if(active.begin(), active.end(), [&](int u) { return to[u] <= t; }),
-                 active.end());
-    auto& peak = scratch.peak;
-    peak = active;
-    std::sort(peak.begin(), peak.end(), by_demand);
+    auto gone = [&](int u) { return to[u] <= t; };
+    peak.erase(std::remove_if(peak.begin(), peak.end(), gone), peak.end());
+    started.erase(std::remove_if(started.begin(), started.end(), gone), started.end());
+    std::sort(started.begin(), started.end(), by_demand);
+    merged.resize(peak.size() + started.size());
+    std::merge(peak.begin(), peak.end(), started.begin(), started.end(), merged.begin(), by_demand);
+    peak.swap(merged);
+    started.clear();
     auto& mcs = scratch.mcs;
     for (size_t i = 0; i < peak.size(); ++i) {
       const size_t j_end = sampling == McsSampling::kQuadratic ? peak.size() : i + 2;
@@ -630,10 +695,13 @@ void CollectReservoir(const PartialOrderSchedule& pos, const Reservoir& r, int i
 }
 
 // Every conflict into `out`; with `unary` (one per unary resource, for a ranked `out`),
-// the unary conflicts come from those trackers.
+// the unary conflicts come from those trackers, and with `cumulative` (one per
+// cumulative resource, found by CumulativeDeadEnd on this very schedule, for an `out`
+// ranked by RankUrgency) the cumulative ones from there.
 void CollectAll(const PartialOrderSchedule& pos, McsSampling sampling,
                 const std::vector<std::vector<Time>>& largest_setups, Scratch& scratch,
-                ConflictSet& out, std::vector<UnaryConflicts>* unary = nullptr) {
+                ConflictSet& out, std::vector<UnaryConflicts>* unary = nullptr,
+                const std::vector<CumulativeBest>* cumulative = nullptr) {
   out.Clear();
   const Model& model = pos.model();
   for (size_t r = 0; r < model.unary_resources.size() && !out.settled(); ++r) {
@@ -644,6 +712,14 @@ void CollectAll(const PartialOrderSchedule& pos, McsSampling sampling,
     }
   }
   for (size_t r = 0; r < model.cumulative_resources.size() && !out.settled(); ++r) {
+    if (cumulative != nullptr) {
+      const CumulativeBest& best = (*cumulative)[r];
+      if (best.any) {
+        out.AddRanked(CumulativeIndex(model, r), best.rank, best.options.data(),
+                      best.options.data() + best.options.size());
+      }
+      continue;
+    }
     CollectCumulative(pos, model.cumulative_resources[r], CumulativeIndex(model, r), sampling,
                       scratch, out);
   }
@@ -658,17 +734,19 @@ void CollectAll(const PartialOrderSchedule& pos, McsSampling sampling,
 
 // Whether some Minimal Critical Set of a cumulative resource has no feasible ordering
 // left: posting an arm ordering that crosses two carried legs past the capacity walks
-// into such a dead end (the crossed-ordering check of the seed paper, Fig. 5).
+// into such a dead end (the crossed-ordering check of the seed paper, Fig. 5). When it
+// returns false, `urgent` holds each resource's most urgent conflict (CollectAll's).
 bool CumulativeDeadEnd(const PartialOrderSchedule& pos, McsSampling sampling, Scratch& scratch,
-                       ConflictSet& probe) {
+                       ConflictSet& probe, std::vector<CumulativeBest>& urgent) {
   const Model& model = pos.model();
   // Ranked 0 when no ordering is feasible: the first such conflict settles it.
   probe.rank = RankFeasible;
   probe.least_rank = 0;
   probe.Clear();
+  urgent.resize(model.cumulative_resources.size());
   for (size_t r = 0; r < model.cumulative_resources.size() && !probe.settled(); ++r) {
     CollectCumulative(pos, model.cumulative_resources[r], CumulativeIndex(model, r), sampling,
-                      scratch, probe);
+                      scratch, probe, &urgent[r]);
   }
   if (probe.settled()) return true;
   // Uses that must overlap in every schedule (neither can end before the other
@@ -683,6 +761,16 @@ bool CumulativeDeadEnd(const PartialOrderSchedule& pos, McsSampling sampling, Sc
   for (size_t ri = 0; ri < model.cumulative_resources.size(); ++ri) {
     const CumulativeResource& r = model.cumulative_resources[ri];
     const size_t n = r.uses.size();
+    // A pair or a triangle over the capacity needs three largest amounts over it.
+    int64_t largest[3] = {0, 0, 0};
+    for (const ResourceUse& use : r.uses) {
+      if (use.amount > largest[2]) {
+        largest[2] = use.amount;
+        if (largest[2] > largest[1]) std::swap(largest[1], largest[2]);
+        if (largest[1] > largest[0]) std::swap(largest[0], largest[1]);
+      }
+    }
+    if (largest[0] + largest[1] + largest[2] <= r.capacity) continue;
     std::vector<int>& latest_first = scratch.latest_first[ri];
     auto must_overlap = [&](size_t a, size_t b) {
       const ResourceUse& x = r.uses[a];
@@ -835,6 +923,9 @@ EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, P
   // A random step picks among all conflicts, so it needs the count of all of them.
   conflicts.least_rank = options.randomization > 0.0 ? std::numeric_limits<Time>::min() : kForced;
   ConflictSet all;
+  // The probe's most urgent cumulative conflicts, while the schedule is the one it swept.
+  std::vector<CumulativeBest> probed;
+  bool probed_fresh = false;
   conflicts.deadline = options.deadline;
   all.deadline = options.deadline;
   auto out_of_time = [&] {
@@ -848,7 +939,9 @@ EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, P
       return out_of_time();
     }
     unary.Sync(schedule);
-    CollectAll(schedule, options.sampling, largest_setups, scratch, conflicts, &unary.resources());
+    CollectAll(schedule, options.sampling, largest_setups, scratch, conflicts, &unary.resources(),
+               probed_fresh ? &probed : nullptr);
+    probed_fresh = false;
     if (conflicts.timed_out) return out_of_time();
     if (conflicts.size() == 0) {
       result.solved = true;
@@ -886,11 +979,12 @@ EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, P
       if (check_capacity) {
         implied.assign(1, schedule.num_posted() - 1);
         if (!PostImpliedUseOrders(schedule, pick.options[o], anchored, implied) ||
-            CumulativeDeadEnd(schedule, options.sampling, scratch, probe)) {
+            CumulativeDeadEnd(schedule, options.sampling, scratch, probe, probed)) {
           schedule.Retract(implied);
           capacity_dead_end = true;
           continue;
         }
+        probed_fresh = true;
       }
       posted = true;
       break;
