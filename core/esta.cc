@@ -354,13 +354,27 @@ class UnaryConflicts {
       return now_[a].start != now_[b].start ? now_[a].start < now_[b].start : a < b;
     });
   }
+  // The bounds in the order, for the pair scans to read in sequence.
+  void Lay() {
+    row_.resize(order_.size());
+    position_.resize(order_.size());
+    for (size_t p = 0; p < order_.size(); ++p) {
+      const size_t i = static_cast<size_t>(order_[p]);
+      position_[i] = static_cast<int>(p);
+      row_[p] = {now_[i], classes_ > 0 ? static_cast<size_t>(r_->setup_class[i]) : 0};
+    }
+  }
 
   void Rebuild(const PartialOrderSchedule& pos) {
     const size_t n = r_->activities.size();
     fresh_ = false;
     touched_ = true;
     now_.resize(n);
-    dirty_.assign(n, 1);
+    dirty_.assign(n, kRankAll);
+    ranked_at_.assign(n, 0);
+    moved_at_.assign(n, 0);
+    log_.clear();
+    log_floor_ = ++stamp_;
     rank_.assign(n, 0);
     partner_.assign(n, -1);
     moved_flag_.assign(n, 0);
@@ -371,12 +385,19 @@ class UnaryConflicts {
       span_ = std::max(span_, Reach(i) - now_[i].start);
     }
     Sort();
+    Lay();
   }
 
   // Re-reads the moved activities, re-sorts, and marks the rows they can affect.
   void Update(const PartialOrderSchedule& pos) {
     changes_.clear();
     bool resort = false;
+    ++stamp_;
+    // The log of moves serves rows ranked since log_floor_; kept to a few per activity.
+    if (log_.size() > 8 * now_.size() + 1024) {
+      log_.clear();
+      log_floor_ = stamp_;
+    }
     for (int m : moved_) {
       const size_t i = static_cast<size_t>(m);
       moved_flag_[i] = 0;
@@ -387,10 +408,13 @@ class UnaryConflicts {
       resort = resort || b.start != now_[i].start;
       now_[i] = b;
       span_ = std::max(span_, Reach(i) - b.start);
-      dirty_[i] = 1;
+      dirty_[i] = kRankAll;
+      moved_at_[i] = stamp_;
+      log_.push_back({stamp_, static_cast<int>(i)});
     }
     moved_.clear();
     if (resort) Sort();
+    if (!changes_.empty()) Lay();
     auto start_of = [&](int a) { return now_[static_cast<size_t>(a)].start; };
     // When marking would visit more rows than there are, every row is marked: the
     // rows are ranked lazily anyway, as far as the scan goes.
@@ -400,49 +424,109 @@ class UnaryConflicts {
       auto it = std::lower_bound(order_.begin(), order_.end(), x - span_,
                                  [&](int a, Time t) { return start_of(a) < t; });
       for (; it != order_.end() && start_of(*it) <= x && --budget > 0; ++it) {
-        if (Reach(static_cast<size_t>(*it)) > x) dirty_[static_cast<size_t>(*it)] = 1;
+        if (Reach(static_cast<size_t>(*it)) > x) Mark(static_cast<size_t>(*it));
       }
     };
     for (const auto& [old_start, new_start] : changes_) {
       mark_around(old_start);
       if (new_start != old_start) mark_around(new_start);
       if (budget <= 0) {
-        std::fill(dirty_.begin(), dirty_.end(), 1);
+        for (size_t i = 0; i < dirty_.size(); ++i) Mark(i);
         return;
       }
     }
+  }
+
+  // Row i may have changed through its partners only.
+  void Mark(size_t i) {
+    if (dirty_[i] == kClean) dirty_[i] = kRankMoved;
+  }
+
+  // The rank of the pair at positions p < q, or kNoPair when they do not conflict; the
+  // test is UnaryPairConflicts' and the rank RankUrgency's, from the bounds at hand.
+  static constexpr Time kNoPair = std::numeric_limits<Time>::max();
+  Time PairRank(size_t p, size_t q) const {
+    const Bounds& x = row_[p].bounds;
+    const Bounds& y = row_[q].bounds;
+    Time setup_xy = 0;
+    Time setup_yx = 0;
+    if (classes_ > 0) {
+      setup_xy = setup_[row_[p].setup_class * classes_ + row_[q].setup_class];
+      setup_yx = setup_[row_[q].setup_class * classes_ + row_[p].setup_class];
+    }
+    if (x.end + setup_xy <= y.start || y.end + setup_yx <= x.start) return kNoPair;
+    const Time ij = y.latest_start - x.end - setup_xy;
+    const Time ji = x.latest_start - y.end - setup_yx;
+    return (ij >= 0) + (ji >= 0) == 1 ? kForced : std::max(ij, ji);
+  }
+
+  // Ranks row p again when its own activity kept its bounds: its pairs with activities
+  // that did not move since it was ranked keep their ranks and their relative order,
+  // so its first pair of least rank is the old one (unless that partner moved) or a
+  // pair with one that moved. False when that would not be cheaper than a full scan.
+  bool RankMoved(size_t p) {
+    const size_t i = static_cast<size_t>(order_[p]);
+    const uint64_t since = ranked_at_[i];
+    if (since < log_floor_) return false;
+    if (partner_[i] >= 0 && moved_at_[static_cast<size_t>(partner_[i])] > since) return false;
+    const Time reach = Reach(i);
+    int best = partner_[i];
+    Time best_rank = rank_[i];
+    size_t seen = 0;
+    for (size_t k = log_.size(); k > 0 && log_[k - 1].first > since; --k) {
+      if (++seen > 32) return false;
+      const size_t j = static_cast<size_t>(log_[k - 1].second);
+      const size_t q = static_cast<size_t>(position_[j]);
+      if (q <= p || row_[q].bounds.start >= reach) continue;
+      const Time rank = PairRank(p, q);
+      if (rank == kNoPair) continue;
+      if (best < 0 || rank < best_rank ||
+          (rank == best_rank && q < static_cast<size_t>(position_[static_cast<size_t>(best)]))) {
+        best = static_cast<int>(j);
+        best_rank = rank;
+      }
+    }
+    partner_[i] = best;
+    rank_[i] = best_rank;
+    ranked_at_[i] = stamp_;
+    dirty_[i] = kClean;
+    return true;
   }
 
   // Ranks the row at position p of the order; false when the deadline passed. The
   // test is UnaryPairConflicts' and the rank RankUrgency's, from the bounds at hand.
   bool RankRow(size_t p, ConflictSet& out) {
     const size_t i = static_cast<size_t>(order_[p]);
+    if (dirty_[i] == kRankMoved && RankMoved(p)) return true;
+    ranked_at_[i] = stamp_;
     const Bounds x = now_[i];
     const Time reach = Reach(i);
-    const size_t class_i = classes_ > 0 ? static_cast<size_t>(r_->setup_class[i]) : 0;
+    const size_t class_i = row_[p].setup_class;
     partner_[i] = -1;
-    for (size_t q = p + 1; q < order_.size(); ++q) {
-      const size_t j = static_cast<size_t>(order_[q]);
-      const Bounds& y = now_[j];
+    for (size_t q = p + 1; q < row_.size(); ++q) {
+      const Bounds& y = row_[q].bounds;
       if (y.start >= reach) break;
       if (out.PastDeadline(pairs_)) return false;
+      const size_t j = static_cast<size_t>(order_[q]);
       Time setup_xy = 0;
       Time setup_yx = 0;
       if (classes_ > 0) {
-        const size_t class_j = static_cast<size_t>(r_->setup_class[j]);
+        const size_t class_j = row_[q].setup_class;
         setup_xy = setup_[class_i * classes_ + class_j];
         setup_yx = setup_[class_j * classes_ + class_i];
       }
       if (x.end + setup_xy <= y.start || y.end + setup_yx <= x.start) continue;
       const Time ij = y.latest_start - x.end - setup_xy;
       const Time ji = x.latest_start - y.end - setup_yx;
-      const Time rank = UrgencyOf(*out.context, index_, std::max(ij, ji), (ij >= 0) + (ji >= 0));
+      // UrgencyOf for a unary resource: forced first, then the largest slack.
+      const Time rank = (ij >= 0) + (ji >= 0) == 1 ? kForced : std::max(ij, ji);
       if (partner_[i] < 0 || rank < rank_[i]) {
         partner_[i] = static_cast<int>(j);
         rank_[i] = rank;
+        if (rank == kForced) break;  // no later pair ranks below it
       }
     }
-    dirty_[i] = 0;
+    dirty_[i] = kClean;
     return true;
   }
 
@@ -455,7 +539,21 @@ class UnaryConflicts {
   Time span_ = 0;                // no row reaches further than this past its start
   std::vector<Bounds> now_;      // by activity index, as last read
   std::vector<int> order_;       // by (earliest start, index)
-  std::vector<uint8_t> dirty_;   // the row must be ranked again
+  struct Laid {
+    Bounds bounds;
+    size_t setup_class = 0;
+  };
+  std::vector<Laid> row_;        // now_ and the setup class of order_[p], at p
+  // A row is clean, or must be ranked again because its partners may have moved, or
+  // because its own activity did.
+  static constexpr uint8_t kClean = 0, kRankMoved = 1, kRankAll = 2;
+  std::vector<uint8_t> dirty_;
+  std::vector<int> position_;    // by activity index: its position in order_
+  uint64_t stamp_ = 0;           // counts Updates
+  std::vector<uint64_t> moved_at_;   // by activity: the Update that last changed it
+  std::vector<uint64_t> ranked_at_;  // by activity: the Update its row was ranked after
+  std::vector<std::pair<uint64_t, int>> log_;  // (Update, activity) of each change
+  uint64_t log_floor_ = 0;       // log_ holds every change after this Update
   std::vector<Time> rank_;       // the row's least rank
   std::vector<int> partner_;     // the row's first pair of that rank, or -1: no conflict
   std::vector<uint8_t> moved_flag_;
