@@ -472,9 +472,11 @@ class UnaryConflicts {
     const Time reach = Reach(i);
     int best = partner_[i];
     Time best_rank = rank_[i];
-    size_t seen = 0;
+    // The log is in Update order: the moves since the row was ranked are its tail.
+    const auto tail = std::upper_bound(log_.begin(), log_.end(), since,
+                                       [](uint64_t t, const std::pair<uint64_t, int>& e) { return t < e.first; });
+    if (log_.end() - tail > 32) return false;
     for (size_t k = log_.size(); k > 0 && log_[k - 1].first > since; --k) {
-      if (++seen > 32) return false;
       const size_t j = static_cast<size_t>(log_[k - 1].second);
       const size_t q = static_cast<size_t>(position_[j]);
       if (q <= p || row_[q].bounds.start >= reach) continue;
