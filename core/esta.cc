@@ -123,6 +123,8 @@ struct Scratch {
   std::vector<int> active;
   std::vector<int> peak;
   std::vector<int> merged;
+  std::vector<int> last_position;
+  std::vector<uint8_t> gap;
   std::set<std::vector<int>> seen_mcs;
   std::vector<int> mcs;
 };
@@ -678,6 +680,13 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
   auto& merged = scratch.merged;
   peak.clear();
   started.clear();
+  // A use's position in the last peak (-1: not in it), and whether a peak member is
+  // new or did not follow the one before it in the last peak: a linear sample whose
+  // members all followed each other there is the same set as one emitted from the
+  // last peak, which ranks as it, so it is skipped.
+  auto& last_position = scratch.last_position;
+  auto& gap = scratch.gap;
+  last_position.assign(n, -1);
   for (size_t k = 0; k < order.size(); ++k) {
     const Time t = from[order[k]];
     // Every use that ends by t started before it, so it was added already.
@@ -698,6 +707,12 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
     std::merge(peak.begin(), peak.end(), started.begin(), started.end(), merged.begin(), by_demand);
     peak.swap(merged);
     started.clear();
+    gap.resize(peak.size());
+    for (size_t x = 0; x < peak.size(); ++x) {
+      const int was = last_position[static_cast<size_t>(peak[x])];
+      gap[x] = was < 0 || (x > 0 && last_position[static_cast<size_t>(peak[x - 1])] + 1 != was);
+    }
+    for (size_t x = 0; x < peak.size(); ++x) last_position[static_cast<size_t>(peak[x])] = static_cast<int>(x);
     auto& mcs = scratch.mcs;
     for (size_t i = 0; i < peak.size(); ++i) {
       const size_t j_end = sampling == McsSampling::kQuadratic ? peak.size() : i + 2;
@@ -706,13 +721,16 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
         mcs.assign(1, peak[i]);
         int64_t sum = r.uses[peak[i]].amount;
         if (sum > r.capacity) break;  // one use alone over capacity: no precedence helps
+        bool repeated = sampling == McsSampling::kLinear && !gap[i];
         for (size_t m = j; m < peak.size(); ++m) {
           mcs.push_back(peak[m]);
+          repeated = repeated && !gap[m];
           sum += r.uses[peak[m]].amount;
           if (sum > r.capacity) break;
         }
         if (sum <= r.capacity) break;
         any = true;
+        if (repeated) continue;
         emit(mcs);
         if (out.settled()) return;
       }
