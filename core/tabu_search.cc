@@ -348,8 +348,9 @@ TabuSearchResult SequenceTabuSearch::Run(Clock::time_point start_time) {
   int failures = 0;
   while (n_ > 0 && iteration_ < options_.max_iterations && since_best < options_.max_stall) {
     if (options_.target_makespan > 0 && best_makespan <= options_.target_makespan) break;
-    if (options_.time_limit_s > 0.0 && (iteration_ & 127) == 0 &&
-        SecondsSince(start_time) >= options_.time_limit_s) {
+    // Checked every move: on a 200 x 50 job shop one move takes milliseconds, and a
+    // check every 128 moves overran a 10 s limit by 1.6 s.
+    if (options_.time_limit_s > 0.0 && SecondsSince(start_time) >= options_.time_limit_s) {
       break;
     }
     if (!Step(best_makespan)) {
