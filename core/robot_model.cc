@@ -260,45 +260,150 @@ int64_t CalcCapacityOneWalk(const Matrix& closure, int start, const std::vector<
   return cost;
 }
 
+// The least cost of a min-cost transportation problem: `supply[u]` units leave source
+// u, `demand[v]` arrive at sink v, a unit from u to v costs `cost[u][v]` (kNoRoute: no
+// arc); arcs are uncapacitated. Successive shortest paths (Bellman-Ford on the residual
+// graph, which holds negative arcs), each path carrying as much as it can. Returns -1
+// when the demand cannot be met. Sizes are the sites of one rover's walk, so dense.
+constexpr int64_t kNoRoute = std::numeric_limits<int64_t>::max();
+
+int64_t CalcTransportationCost(const std::vector<int64_t>& supply, const std::vector<int64_t>& demand,
+                               const Matrix& cost) {
+  const size_t ns = supply.size(), nd = demand.size();
+  // Nodes: 0 the super source, 1..ns the sources, ns+1..ns+nd the sinks, ns+nd+1 the super sink.
+  const size_t n = ns + nd + 2, source = 0, sink = n - 1;
+  struct Arc {
+    size_t to;
+    int64_t capacity;
+    int64_t cost;
+  };
+  std::vector<Arc> arcs;
+  std::vector<std::vector<size_t>> out(n);
+  auto add = [&](size_t from, size_t to, int64_t capacity, int64_t c) {
+    out[from].push_back(arcs.size());
+    arcs.push_back({to, capacity, c});
+    out[to].push_back(arcs.size());
+    arcs.push_back({from, 0, -c});
+  };
+  int64_t wanted = 0;
+  for (size_t u = 0; u < ns; ++u) {
+    if (supply[u] > 0) add(source, 1 + u, supply[u], 0);
+  }
+  for (size_t v = 0; v < nd; ++v) {
+    if (demand[v] > 0) add(1 + ns + v, sink, demand[v], 0);
+    wanted += demand[v];
+  }
+  for (size_t u = 0; u < ns; ++u) {
+    for (size_t v = 0; v < nd; ++v) {
+      if (cost[u][v] != kNoRoute) add(1 + u, 1 + ns + v, wanted, cost[u][v]);
+    }
+  }
+  int64_t total = 0;
+  while (wanted > 0) {
+    std::vector<int64_t> distance(n, kNoRoute);
+    std::vector<size_t> via(n, arcs.size());
+    distance[source] = 0;
+    for (size_t round = 0; round < n; ++round) {
+      bool changed = false;
+      for (size_t x = 0; x < n; ++x) {
+        if (distance[x] == kNoRoute) continue;
+        for (size_t a : out[x]) {
+          if (arcs[a].capacity > 0 && distance[x] + arcs[a].cost < distance[arcs[a].to]) {
+            distance[arcs[a].to] = distance[x] + arcs[a].cost;
+            via[arcs[a].to] = a;
+            changed = true;
+          }
+        }
+      }
+      if (!changed) break;
+    }
+    if (distance[sink] == kNoRoute) return -1;
+    int64_t flow = wanted;
+    for (size_t x = sink; x != source; x = arcs[via[x] ^ 1].to) flow = std::min(flow, arcs[via[x]].capacity);
+    for (size_t x = sink; x != source; x = arcs[via[x] ^ 1].to) {
+      arcs[via[x]].capacity -= flow;
+      arcs[via[x] ^ 1].capacity += flow;
+    }
+    total += flow * distance[sink];
+    wanted -= flow;
+  }
+  return total;
+}
+
 // A lower bound on the cost, under `closure`, of the arm's walk from `start` when it
-// carries at most `capacity` items: each arm activity's site is entered once per visit,
-// each visit by a distinct step from another site (the start is a visit without one),
-// so the walk costs at least the sum over sites of visits x the cheapest entry. A site
-// where no carried leg both begins and ends sees at most `capacity` unloads per visit
-// (what is unloaded there was on board on arrival), and one without unloads at most
-// `capacity` loads per visit (nothing is unloaded to make room). Counting held items
-// needs legs of positive length: the caller asks for it only with load or unload time.
+// carries at most `capacity` items. The walk is a sequence of visits, a visit being a
+// run of consecutive arm activities at one site. An item loaded in a visit is still on
+// board when the visit ends (its unload is at another site), and one unloaded was on
+// board when it began, except on a leg that starts and ends at that site: so a visit
+// makes at most `capacity` loads and at most `capacity` unloads of the other legs, and
+// a site needs at least ceil(max(loads, unloads) / capacity) visits, and at least
+// `least_visits` (one per return of a job to it; the start counts as a visit of `start`). Every visit but the start is
+// entered from the visit before it, at another site, and every visit but the last is
+// left: with trips x[u][v], each site is entered at least as often as it needs and
+// left at most as often as it is entered (the start once more). The least cost of
+// such trips, a transportation problem from exits to entries (a unit from u back to u
+// goes through another site; one unit, the last, may stop anywhere), bounds the walk;
+// it is at least the sum over sites of their entries times their cheapest entry.
+// Counting held items needs legs of positive length: the caller asks for it only with
+// load or unload time.
 int64_t CalcVisitWalk(const Matrix& closure, int start, const std::vector<int>& sites,
-                      const std::vector<Leg>& legs, int64_t capacity) {
+                      const std::vector<Leg>& legs, const std::vector<int64_t>& least_visits, int64_t capacity) {
   if (capacity <= 0 || sites.empty()) return 0;
   const size_t n = closure.size();
   std::vector<int64_t> loads(n, 0), unloads(n, 0);
-  std::vector<uint8_t> present(n, 0), looped(n, 0);
+  std::vector<uint8_t> present(n, 0);
   present[static_cast<size_t>(start)] = 1;
   for (int site : sites) present[static_cast<size_t>(site)] = 1;
   for (const Leg& leg : legs) {
+    if (leg.from == leg.to) continue;
     ++unloads[static_cast<size_t>(leg.to)];
-    if (leg.from >= 0) {
-      ++loads[static_cast<size_t>(leg.from)];
-      if (leg.from == leg.to) looped[static_cast<size_t>(leg.to)] = 1;
-    }
+    ++loads[static_cast<size_t>(leg.from)];
   }
-  int64_t cost = 0;
+  std::vector<size_t> nodes;
   for (size_t v = 0; v < n; ++v) {
-    if (!present[v] || (static_cast<int>(v) == start && loads[v] + unloads[v] == 0)) continue;
-    int64_t visits = 1;
-    if (!looped[v]) visits = std::max(visits, (unloads[v] + capacity - 1) / capacity);
-    if (unloads[v] == 0) visits = std::max(visits, (loads[v] + capacity - 1) / capacity);
-    if (static_cast<int>(v) == start) --visits;
-    if (visits <= 0) continue;
-    int64_t cheapest = std::numeric_limits<int64_t>::max();
-    for (size_t u = 0; u < n; ++u) {
-      if (u != v && present[u]) cheapest = std::min(cheapest, closure[u][v]);
-    }
-    if (cheapest == std::numeric_limits<int64_t>::max()) continue;
-    cost += visits * cheapest;
+    if (present[v]) nodes.push_back(v);
   }
-  return cost;
+  if (nodes.size() <= 1) return 0;
+  // Entries each site needs; the start's first visit needs none.
+  const size_t m = nodes.size();
+  std::vector<int64_t> supply(m), demand(m + 1, 0);
+  for (size_t k = 0; k < m; ++k) {
+    const size_t v = nodes[k];
+    const int64_t visits =
+        std::max({least_visits[v], (unloads[v] + capacity - 1) / capacity, (loads[v] + capacity - 1) / capacity});
+    const bool is_start = static_cast<int>(v) == start;
+    demand[k] = std::max<int64_t>(0, visits - (is_start ? 1 : 0));
+    supply[k] = demand[k] + (is_start ? 1 : 0);
+  }
+  demand[m] = 1;  // the last visit is left by no trip
+  Matrix cost(m, std::vector<int64_t>(m + 1, 0));
+  for (size_t a = 0; a < m; ++a) {
+    for (size_t b = 0; b < m; ++b) {
+      if (a != b) {
+        cost[a][b] = closure[nodes[a]][nodes[b]];
+        continue;
+      }
+      cost[a][a] = kNoRoute;
+      for (size_t w = 0; w < m; ++w) {
+        if (w != a) cost[a][a] = std::min(cost[a][a], closure[nodes[a]][nodes[w]] + closure[nodes[w]][nodes[a]]);
+      }
+    }
+  }
+  return std::max<int64_t>(0, CalcTransportationCost(supply, demand, cost));
+}
+
+// A lower bound on the cost, under `closure`, of the arm's walk when it carries at most
+// `capacity` items: each leg's item is on board over the trips from its load to its
+// unload, which cost at least closure(from, to) together, and no trip carries more than
+// `capacity` items, so the walk costs at least the sum over legs of closure(from, to),
+// divided by the capacity. Each trip
+// lies inside the holds of the items it carries only if it takes time or the arm
+// activities at its ends do: the caller asks for it only then.
+int64_t CalcLoadedWalk(const Matrix& closure, const std::vector<Leg>& legs, int64_t capacity) {
+  if (capacity <= 0) return 0;
+  int64_t carried = 0;
+  for (const Leg& leg : legs) carried += closure[static_cast<size_t>(leg.from)][static_cast<size_t>(leg.to)];
+  return (carried + capacity - 1) / capacity;
 }
 
 }  // namespace
@@ -315,6 +420,9 @@ Time CalcRobotLowerBound(const RobotProblem& problem, const RobotModel& robot) {
   std::vector<Time> arm_work(num_rovers, 0);
   std::vector<std::vector<int>> arm_sites(num_rovers);
   std::vector<std::vector<Leg>> legs(num_rovers);
+  // Per rover and site, the most returns of one job to the site: consecutive arm
+  // activities of a job at one site may share a visit, the others may not.
+  std::vector<std::vector<int64_t>> least_visits(num_rovers, std::vector<int64_t>(problem.sites.size(), 0));
   std::vector<int64_t> fixed_energy(num_rovers, 0);
   std::vector<bool> has_jobs(num_rovers, false);
   constexpr Time kInfinity = std::numeric_limits<Time>::max();
@@ -334,11 +442,17 @@ Time CalcRobotLowerBound(const RobotProblem& problem, const RobotModel& robot) {
     Time t = travel[r][static_cast<size_t>(rover.depot)]
                    [static_cast<size_t>(robot.activities[static_cast<size_t>(chain.front())].site)];
     int last_site = -1;
+    std::vector<int64_t> returns(problem.sites.size(), 0);
     for (size_t k = 0; k < chain.size(); ++k) {
       const RobotActivity& info = robot.activities[static_cast<size_t>(chain[k])];
       if (info.kind != RobotActivityKind::kProcess) {
+        if (info.site != last_site) {
+          int64_t& visits = least_visits[r][static_cast<size_t>(info.site)];
+          visits = std::max(visits, ++returns[static_cast<size_t>(info.site)]);
+        }
         if (last_site >= 0) t += travel[r][static_cast<size_t>(last_site)][static_cast<size_t>(info.site)];
-        if (info.kind == RobotActivityKind::kUnload) legs[r].push_back({last_site, info.site});
+        // An item already on board is held from time 0, at the depot.
+        if (info.kind == RobotActivityKind::kUnload) legs[r].push_back({last_site >= 0 ? last_site : rover.depot, info.site});
         last_site = info.site;
         arm_work[r] += model.activities[static_cast<size_t>(chain[k])].duration;
         arm_sites[r].push_back(info.site);
@@ -380,16 +494,22 @@ Time CalcRobotLowerBound(const RobotProblem& problem, const RobotModel& robot) {
       if (timed || travel[r][static_cast<size_t>(leg.from)][static_cast<size_t>(leg.to)] > 0) lasting.push_back(leg);
     }
     const bool capacity_one = rover.capacity == 1 && (timed || distinct_sites_apart);
-    auto least_walk = [&](const Matrix& closure) {
-      const int64_t walk = std::max(CalcLeastWalk(closure, rover.depot, arm_sites[r]),
-                                    timed ? CalcVisitWalk(closure, rover.depot, arm_sites[r], legs[r], rover.capacity) : 0);
+    // The loaded walk counts the items over each trip: on a trip that takes time they
+    // are all held; on one that takes none (energy spent between sites at one place),
+    // only when the arm activities at both its ends last.
+    const bool instants_held = rover.load_duration > 0 && rover.unload_duration > 0;
+    auto least_walk = [&](const Matrix& closure, bool loaded) {
+      const int64_t walk = std::max({CalcLeastWalk(closure, rover.depot, arm_sites[r]),
+                                     timed ? CalcVisitWalk(closure, rover.depot, arm_sites[r], legs[r], least_visits[r], rover.capacity) : 0,
+                                     loaded ? CalcLoadedWalk(closure, legs[r], rover.capacity) : 0});
       return capacity_one ? std::max(walk, CalcCapacityOneWalk(closure, rover.depot, lasting)) : walk;
     };
-    bound = std::max(bound, arm_work[r] + least_walk(travel[r]));  // (b)
+    bound = std::max(bound, arm_work[r] + least_walk(travel[r], timed));  // (b)
     // (d): at the last consumption t_last, floor <= initial + rate * t_last - consumed,
     // since the ceiling only loses energy; the last arm activity (an unload) starts at
     // or after t_last.
-    const int64_t consumed = fixed_energy[r] + least_walk(energy[r]);
+    const int64_t consumed =
+        fixed_energy[r] + least_walk(energy[r], instants_held || (timed && distinct_sites_apart));
     const int64_t missing = consumed - (rover.initial_level - rover.floor());
     if (missing > 0 && rover.charge_rate > 0) {
       const Time wait = (missing + rover.charge_rate - 1) / rover.charge_rate;

@@ -64,8 +64,10 @@ StatusOr<RobotModel> CompileRobotProblem(const RobotProblem& problem,
 ///  (b) per rover, its arm's total load and unload time plus the least travel of any
 ///      walk from its depot through the sites of its arm activities (with capacity 1,
 ///      also: every leg driven loaded, plus the least empty trip into each leg's load;
-///      with load or unload time, also: each site entered once per visit, where one
-///      visit unloads at most C items, or loads at most C at a site without unloads);
+///      with load or unload time, also: every leg's trip carried, at most C items a
+///      trip, so the walk is at least the legs' travel over C; and each site needs a
+///      visit per C loads and per C unloads, each visit entered from another site and
+///      left at most once: a transportation problem from exits to entries);
 ///  (c) per facility, the least head (time to bring any of its items there) plus its
 ///      total processing plus the least tail (time to take any item on and finish);
 ///  (d) per rover, energy: what it must at least consume (loads, unloads and the least

@@ -78,18 +78,22 @@ TEST(RobotLowerBoundChain, OneJobIsItsChainAndOptimal) {
 }
 
 TEST(RobotLowerBoundArm, VisitsOfASiteGrowAsTheCapacityShrinks) {
-  // Six jobs from the store at 10 to the facility at 30 and back: 6 unloads at the
-  // store and 6 at the facility, at most C a visit, each entered from 20 away at least
-  // (the store could be entered from the depot, 10 away, once it is the cheapest).
-  for (const int capacity : {2, 3, 6}) {
+  // Six jobs from the store at 10 to the facility at 30 and back: 24 arm activities of
+  // 5, and 12 legs of 20 carried at most C at a time. C = 2: the legs give 240 / 2 =
+  // 120 (the visits only 110: 3 to the store, 3 to the facility, entered from the depot
+  // or 20 away). C = 3: 240 / 3 = 80 (visits 70). C = 6: the legs give 40, but the
+  // store needs two visits (each item is loaded there and comes back to be unloaded)
+  // and every visit is left: depot -> store -> f30 -> store, 50, which is optimal.
+  const std::vector<std::pair<int, Time>> expected = {{2, 120 + 120}, {3, 120 + 80}, {6, 120 + 50}};
+  for (const auto& [capacity, bound] : expected) {
     RobotProblem problem = MakeStoreAndTwoFacilities();
     for (int k = 0; k < 6; ++k) AddJob(problem, 1, {{0, 1}}, 1);
     problem.rovers[0].capacity = capacity;
-    const int64_t visits = (6 + capacity - 1) / capacity;
-    EXPECT_EQ(LowerBound(problem), 24 * 5 + visits * 10 + visits * 20) << capacity;
+    EXPECT_EQ(LowerBound(problem), bound) << capacity;
     const Time makespan = SolvedMakespan(problem);
     ASSERT_GT(makespan, 0) << capacity;
     EXPECT_GE(makespan, LowerBound(problem)) << capacity;
+    if (capacity == 6) EXPECT_EQ(makespan, 170);
   }
 }
 
@@ -98,14 +102,15 @@ TEST(RobotLowerBoundArm, ArmWorkPlusLeastWalk) {
   for (int k = 0; k < 2; ++k) AddJob(problem, 1, {{0, 1}}, 1);
   for (int k = 0; k < 2; ++k) AddJob(problem, 1, {{1, 1}}, 1);
   problem.rovers[0].capacity = 2;
-  // 16 arm activities of 5, and a walk from 0 through 10, 30 and -20 of at least 60:
-  // the store takes 4 unloads, at most 2 a visit, so it is entered twice (10 each at
-  // least), each facility once (20 each at least); the spanning tree of the line gives
-  // only 50, and the longest chain is 10+5+30+5+1+5+30+5 = 91.
-  EXPECT_EQ(LowerBound(problem), 16 * 5 + 60);
+  // 16 arm activities of 5, and a walk that carries 4 legs of 20 and 4 of 30, at most
+  // 2 items a trip: 200 / 2 = 100. The visits give 80 (the store twice, from the depot
+  // and from f30; each facility once, from the store; the last visit left by no trip),
+  // the spanning tree of the line only 50, and the longest chain is 10+5+30+5+1+5+30+5
+  // = 91.
+  EXPECT_EQ(LowerBound(problem), 16 * 5 + 100);
   Time makespan = SolvedMakespan(problem);
   ASSERT_GT(makespan, 0);
-  EXPECT_GE(makespan, 140);
+  EXPECT_GE(makespan, 180);
   // With capacity 1 every leg is driven loaded: 2 x (20 + 20) + 2 x (30 + 30).
   problem.rovers[0].capacity = 1;
   EXPECT_EQ(LowerBound(problem), 16 * 5 + 200);
@@ -120,8 +125,10 @@ TEST(RobotLowerBoundArm, CapacityOneDrivesEveryLegLoaded) {
   // 8 arm activities of 5, and 4 legs of 20 each driven alone; the spanning tree
   // alone would give 40 + 30.
   EXPECT_EQ(LowerBound(problem), 8 * 5 + 4 * 20);
+  // With capacity 2 the store needs two visits (load, then unload when the items come
+  // back), each left for f30: depot -> store -> f30 -> store, 50.
   problem.rovers[0].capacity = 2;
-  EXPECT_EQ(LowerBound(problem), 8 * 5 + 30 + 2);  // facility f30: head 40 + 2 + tail 30
+  EXPECT_EQ(LowerBound(problem), 8 * 5 + 50);
   problem.rovers[0].capacity = 1;
   const Time makespan = SolvedMakespan(problem);
   ASSERT_GT(makespan, 0);
@@ -145,17 +152,18 @@ TEST(RobotLowerBoundEnergy, RechargeDominates) {
   rover.energy_per_load = 100;
   rover.energy_per_unload = 100;
   problem.transport_energy[0] = MakeLineProblem({0, 10, 30, -20}, 1).transport_energy[0];
-  rover.capacity = 2;  // the walk bound is then the spanning tree, as counted below
+  rover.capacity = 2;  // the walk bound is then the visits', as counted below
   rover.battery_capacity = 200;
   rover.initial_level = 200;
   rover.charge_rate = 1;
-  // Consumed at least 4 x 100 + a walk through 10 and 30 of 30 energy; 200 is there at
-  // the start, the other 230 take 230 time units to charge, then the last unload (5).
-  // The chain alone gives only 170.
-  EXPECT_EQ(LowerBound(problem), 235);
+  // Consumed at least 4 x 100 + the walk depot -> store -> f30 -> store of 50 energy
+  // (the store is visited twice: the load, then the unload); 200 is there at the start,
+  // the other 250 take 250 time units to charge, then the last unload (5). The chain
+  // alone gives only 170.
+  EXPECT_EQ(LowerBound(problem), 255);
   const Time makespan = SolvedMakespan(problem);
   ASSERT_GT(makespan, 0);
-  EXPECT_GE(makespan, 235);
+  EXPECT_GE(makespan, 255);
 }
 
 TEST(RobotLowerBoundEnergy, AsymmetricTravelUsesTheCheaperDirection) {
