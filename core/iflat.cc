@@ -211,6 +211,8 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
   ROVERLOOP_CHECK(current.TightenHorizon(deadline(result.schedule.makespan)));
   PartialOrderSchedule accepted = current;
   const RechargeWaits waits(model);
+  EstaOptions restart_esta = esta;
+  restart_esta.randomization = std::max(restart_esta.randomization, options.restart_randomization);
   int64_t fails = 0;
   while (fails < options.max_fail && result.iterations < options.max_iterations &&
          result.schedule.makespan > result.lower_bound) {
@@ -219,21 +221,28 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
       break;
     }
     ++result.iterations;
-    // Critical-path relaxations; when they draw nothing, a wide one (IflatOptions).
-    size_t retracted = 0;
-    for (int round = 0; round < options.relax_rounds; ++round) {
-      const std::vector<int> retract = DrawRelaxation(current, waits, options.relax_probability, prng);
-      retracted += retract.size();
-      current.Retract(retract);
-    }
-    if (retracted == 0) {
-      std::vector<int> retract;
-      for (int i = 0; i < current.num_posted(); ++i) {
-        if (prng.Bernoulli(options.wide_relax_probability)) retract.push_back(i);
+    if (options.restart_after > 0 && fails > 0 && fails % options.restart_after == 0) {
+      // A restart (IflatOptions::restart_after): from no solver precedence, randomized.
+      current = empty;
+      ROVERLOOP_CHECK(current.TightenHorizon(deadline(result.schedule.makespan)));
+      pass = RunEsta(current, restart_esta, &prng);
+    } else {
+      // Critical-path relaxations; when they draw nothing, a wide one (IflatOptions).
+      size_t retracted = 0;
+      for (int round = 0; round < options.relax_rounds; ++round) {
+        const std::vector<int> retract = DrawRelaxation(current, waits, options.relax_probability, prng);
+        retracted += retract.size();
+        current.Retract(retract);
       }
-      current.Retract(retract);
+      if (retracted == 0) {
+        std::vector<int> retract;
+        for (int i = 0; i < current.num_posted(); ++i) {
+          if (prng.Bernoulli(options.wide_relax_probability)) retract.push_back(i);
+        }
+        current.Retract(retract);
+      }
+      pass = RunEsta(current, esta, &prng);
     }
-    pass = RunEsta(current, esta, &prng);
     if (pass.hit_time_limit) {
       current = accepted;
       result.hit_time_limit = true;

@@ -27,6 +27,15 @@ struct IflatOptions {
   /// instances (tests/core/robot_exact_test.cc) this takes the mean gap to the optimum
   /// from 6.53% (worst 39.3%) to 1.22% (worst 10.0%) at seed 7.
   double wide_relax_probability = 0.3;
+  /// Every restart_after iterations in a row without a better makespan, one iteration
+  /// flattens from no solver precedence at all, with ESTA randomized by
+  /// restart_randomization (the probability of resolving a random conflict at each
+  /// step), under the horizon of the best makespan; the walk goes on from there when
+  /// it succeeds (0: never). Relaxations alone keep most of the first pass's orderings:
+  /// on tiny robot problems they often re-flatten to the same schedule 300 times in a
+  /// row (SolverOptions turns restarts on for robot models).
+  int64_t restart_after = 0;
+  double restart_randomization = 1.0;
   /// Stop after this many iterations in a row without a better makespan.
   int64_t max_fail = 5000;
   /// Deterministic work limit: at most this many iterations in all.

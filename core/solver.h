@@ -20,6 +20,13 @@ struct SolverOptions {
   double iflat_share = 0.1;
   /// IFLAT's options (its seed and time limit are set from the above).
   IflatOptions iflat;
+  /// On robot models (a reservoir whose transitions are a unary resource's setups, the
+  /// battery of CompileRobotProblem), IflatOptions::restart_after when iflat leaves it
+  /// at 0. On three families of fifty tiny robot problems (tests/core/robot_exact_test.cc,
+  /// seed 7, max_fail 300) the mean gap to the exact optimum goes from 1.06%, 3.59% and
+  /// 4.09% (worst 10.0%, 36.7%, 28.4%) without restarts to 0.38%, 0.34% and 0.64% (worst
+  /// 10.0%, 5.2%, 11.4%).
+  int64_t robot_restart_after = 20;
   /// Run the tabu search after IFLAT on sequencing models.
   bool local_search = true;
   /// The tabu search's deterministic limits.

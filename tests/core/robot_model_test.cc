@@ -380,8 +380,6 @@ TEST(RobotModelErrors, NoRoverOrUnknownRoverIsAnError) {
 struct TinyCase {
   std::string name;
   RobotProblem problem;
-  /// How far above the optimum Solve is known to stop (0: it reaches the optimum).
-  Time known_gap = 0;
 };
 
 // Sites: s0 (0, 0) depot and storage, s1 (4, 0) facility f0, s2 (0, 3) facility f1,
@@ -412,20 +410,16 @@ std::vector<TinyCase> MakeTinyCases() {
     const std::string battery = tight ? "tight" : "ample";
     for (const int capacity : {1, 2}) {
       const std::string suffix = "cap" + std::to_string(capacity) + "_" + battery;
-      // With capacity 1 Solve stops at 32 against 31 (see
-      // RobotSolve.InterleavesTwoJobsWithCapacityOne).
-      cases.push_back({"one_op_" + suffix, MakeTinyProblem(one_op, capacity, tight), capacity == 1 ? 1 : 0});
-      cases.push_back({"same_facility_" + suffix, MakeTinyProblem(same_facility, capacity, tight), 0});
-      cases.push_back({"two_ops_" + suffix, MakeTinyProblem(two_ops, capacity, tight), 0});
+      cases.push_back({"one_op_" + suffix, MakeTinyProblem(one_op, capacity, tight)});
+      cases.push_back({"same_facility_" + suffix, MakeTinyProblem(same_facility, capacity, tight)});
+      cases.push_back({"two_ops_" + suffix, MakeTinyProblem(two_ops, capacity, tight)});
     }
   }
   return cases;
 }
 
 // On twelve tiny instances (2 jobs x 1-2 operations, 2 facilities, capacity 1 and 2,
-// ample and tight battery) Solve returns a valid schedule with the optimal makespan;
-// on two of them (one operation each, capacity 1) it is known to stop one time unit
-// above, which is asserted as a bound (optimum + 1, i.e. within 1.04 x).
+// ample and tight battery) Solve returns a valid schedule with the optimal makespan.
 TEST(RobotSolve, ReachesTheExhaustiveOptimumOnTinyInstances) {
   for (const TinyCase& tiny : MakeTinyCases()) {
     SCOPED_TRACE(tiny.name);
@@ -436,8 +430,7 @@ TEST(RobotSolve, ReachesTheExhaustiveOptimumOnTinyInstances) {
     ASSERT_TRUE(result.found) << result.message;
     const ValidationReport report = ValidateSchedule(robot.model, result.schedule);
     EXPECT_TRUE(report.valid) << Describe(report);
-    EXPECT_GE(result.schedule.makespan, *optimum);
-    EXPECT_LE(result.schedule.makespan, *optimum + tiny.known_gap);
+    EXPECT_EQ(result.schedule.makespan, *optimum);
   }
 }
 
@@ -445,11 +438,12 @@ TEST(RobotSolve, ReachesTheExhaustiveOptimumOnTinyInstances) {
 // (31) interleaves the jobs: A.L0 [0, 1), A.U1 [5, 6), back to s0 for B.L0 [10, 11),
 // B.U1 [14, 15), B.P1 [15, 17), B.L1 [17, 18), B.Uend [22, 23), to f0 for A.L1
 // [26, 27), A.Uend [30, 31). These arm precedences posted by hand give a conflict-free
-// partial order of makespan 31, but Solve (IFLAT from ESTA's serial 32: all of B,
-// then all of A) stays at 32 for every seed and max_fail tried (1, 2, 3, 7 x 300,
-// 3000, 30000): IFLAT never reaches the interleaving. The test asserts what holds today,
-// a valid schedule of makespan 32, one time unit (3.2%) above the optimum 31; when the
-// search learns to interleave the jobs it fails, and its last assertion becomes 31.
+// partial order of makespan 31. ESTA's first schedule is serial, 32 (all of B, then all
+// of A), and relaxations alone never left it (IFLAT stayed at 32 for every seed and
+// max_fail tried, up to 30000): each re-flattening kept enough of the serial order to
+// rebuild it. IFLAT's randomized restarts on robot models (SolverOptions::
+// robot_restart_after) reach the interleaving.
+
 TEST(RobotSolve, InterleavesTwoJobsWithCapacityOne) {
   const RobotProblem problem = MakeTinyProblem({MakeJob("A", 0, {{0, 3}}, 3), MakeJob("B", 0, {{1, 2}}, 3)}, 1, false);
   const RobotModel robot = Compile(problem);
@@ -468,12 +462,11 @@ TEST(RobotSolve, InterleavesTwoJobsWithCapacityOne) {
   EXPECT_TRUE(CalcResourceConflicts(optimal, McsSampling::kLinear).empty());
   EXPECT_EQ(optimal.CalcMakespan(), 31);
 
-  const SolveResult result = SolveDeterministic(robot.model, 3000);
+  const SolveResult result = SolveDeterministic(robot.model, 300);
   ASSERT_TRUE(result.found) << result.message;
   const ValidationReport report = ValidateSchedule(robot.model, result.schedule);
   EXPECT_TRUE(report.valid) << Describe(report);
-  // Known gap: 32 (ESTA's serial schedule, all of B then all of A) against the optimum 31.
-  EXPECT_EQ(result.schedule.makespan, 32) << "the optimum is 31; 32 is what Solve reached so far";
+  EXPECT_EQ(result.schedule.makespan, 31);
 }
 
 // Three jobs through one facility with capacity 1 (sites s0 (10, 4) with f0, s1 (6, 2),
