@@ -18,3 +18,4 @@ target_link_libraries(world_benchmark PRIVATE roverloop_world roverloop_proto)
 target_compile_definitions(world_benchmark PRIVATE ROVERLOOP_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 # The bid benchmark drives one agent's session (agents) on a generated scenario.
 target_link_libraries(bid_benchmark PRIVATE roverloop_agents roverloop_proto)
+target_link_libraries(scenario_loading_benchmark PRIVATE roverloop_proto)

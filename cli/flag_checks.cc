@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 
@@ -114,6 +115,19 @@ void CheckNumbersBeforeConversion(CLI::App& app) {
     }
   }
   for (CLI::App* command : app.get_subcommands(std::function<bool(CLI::App*)>())) CheckNumbersBeforeConversion(*command);
+}
+
+std::optional<double> RemainingTimeLimit(double limit_s, double spent_s) {
+  if (limit_s <= 0.0) return 0.0;
+  if (spent_s >= limit_s) return std::nullopt;
+  return limit_s - spent_s;
+}
+
+std::string NoScheduleWithin(double limit_s, double spent_s) {
+  std::ostringstream text;
+  text << "no schedule within the time limit of " << limit_s << " s (reading the input took "
+       << std::setprecision(3) << spent_s << " s of it): raise the time limit";
+  return text.str();
 }
 
 core::Status CheckNotADirectory(const std::string& path) {

@@ -10,6 +10,7 @@
 ///   --step: '0': must be a whole number in [1, 1000000] (time units)
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -21,6 +22,16 @@ namespace roverloop::cli {
 /// Largest `--time-limit`, seconds (about 11.6 days): a safety cap on wall time, so any
 /// finite value would do, but one this size keeps the deadline arithmetic exact.
 inline constexpr double kMaxTimeLimitSeconds = 1e6;
+
+/// `--time-limit` holds for a whole command, reading the input included. What is left of
+/// `limit_s` after `spent_s` went on reading and compiling: the solver's limit, or
+/// nothing when reading took it all (then the command answers NoScheduleWithin at once).
+/// A `limit_s` of 0 means no limit and stays 0.
+std::optional<double> RemainingTimeLimit(double limit_s, double spent_s);
+
+/// "no schedule within the time limit of S s (reading the input took R s of it): raise
+/// the time limit", with the user's limit S, not what was left of it for the solver.
+std::string NoScheduleWithin(double limit_s, double spent_s);
 
 /// A decimal whole number in [lo, hi]: digits, with a leading '-' only for a negative
 /// value. `unit`, when given, follows the rule in parentheses.

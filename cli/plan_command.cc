@@ -121,13 +121,23 @@ int RunPlan(const PlanFlags& flags) {
   core::SolverOptions options;
   options.seed = flags.seed.value_or(scenario->seed());
   // The limit holds for the whole command: loading and compiling a large scenario
-  // takes part of it.
+  // takes part of it, and may take all of it.
   const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  options.time_limit_s = flags.time_limit_s > 0.0 ? std::max(1e-9, flags.time_limit_s - spent) : 0.0;
-  options.iflat.max_fail = flags.max_fail;
-  const core::SolveResult result = core::Solve(robot->model, options);
-  const core::Time lower_bound =
-      std::max(result.lower_bound, core::CalcRobotLowerBound(*problem, *robot));
+  const std::optional<double> remaining = RemainingTimeLimit(flags.time_limit_s, spent);
+  core::SolveResult result;
+  if (remaining) {
+    options.time_limit_s = *remaining;
+    options.iflat.max_fail = flags.max_fail;
+    result = core::Solve(robot->model, options);
+  }
+  if (!result.found && (!remaining || result.hit_time_limit)) {
+    result.hit_time_limit = true;
+    result.message = NoScheduleWithin(flags.time_limit_s, spent);
+  }
+  // The bound is printed with a schedule, and in JSON.
+  const auto lower_bound = [&] {
+    return std::max(result.lower_bound, core::CalcRobotLowerBound(*problem, *robot));
+  };
   std::optional<core::ValidationReport> report;
   if (result.found) report = core::ValidateSchedule(robot->model, result.schedule);
   const bool valid = report && report->valid;
@@ -152,7 +162,7 @@ int RunPlan(const PlanFlags& flags) {
       for (const core::Violation& v : report->violations) out["violations"].push_back(v.message);
     }
     out["first_makespan"] = result.found ? nlohmann::ordered_json(result.first_makespan) : nlohmann::ordered_json();
-    out["lower_bound"] = lower_bound;
+    out["lower_bound"] = lower_bound();
     out["iterations"] = result.iterations;
     out["stopped"] = result.message;
     out["activities"] = result.found ? ActivitiesJson(*problem, *robot, result.schedule) : nlohmann::ordered_json::array();
@@ -169,7 +179,7 @@ int RunPlan(const PlanFlags& flags) {
     }
     std::cout << FormatRobotSchedule(*problem, *robot, result.schedule);
     std::cout << "makespan " << result.schedule.makespan << " (first ESTA pass "
-              << result.first_makespan << ", lower bound " << lower_bound << "), "
+              << result.first_makespan << ", lower bound " << lower_bound() << "), "
               << result.iterations << " IFLAT iterations\n";
     std::cout << "valid    " << (valid ? "yes" : "NO") << "\n";
     if (report) {

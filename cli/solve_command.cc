@@ -235,12 +235,20 @@ core::StatusOr<SolvedInstance> LoadAndSolve(const std::string& path, const Solve
   core::StatusOr<BenchmarkProblem> problem = LoadInstance(path, flags, &out.robot_lower_bound, &fleet);
   if (!problem.ok()) return problem.status();
   out.problem = std::move(*problem);
-  // The limit holds for the whole solve: reading a large instance takes part of it.
+  // The limit holds for the whole solve: reading a large instance takes part of it, and
+  // may take all of it.
   SolveFlags limited = flags;
   const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  if (limited.time_limit_s > 0.0) limited.time_limit_s = std::max(1e-9, limited.time_limit_s - spent);
-  out.result = fleet ? SolveFleetInstance(*fleet, limited, &out.problem, &out.job_rover)
-                     : core::Solve(out.problem.model, MakeOptions(limited));
+  const std::optional<double> remaining = RemainingTimeLimit(flags.time_limit_s, spent);
+  if (remaining) {
+    limited.time_limit_s = *remaining;
+    out.result = fleet ? SolveFleetInstance(*fleet, limited, &out.problem, &out.job_rover)
+                       : core::Solve(out.problem.model, MakeOptions(limited));
+  }
+  if (!out.result.found && (!remaining || out.result.hit_time_limit)) {
+    out.result.hit_time_limit = true;
+    out.result.message = NoScheduleWithin(flags.time_limit_s, spent);
+  }
   return out;
 }
 

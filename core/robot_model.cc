@@ -45,8 +45,35 @@ StatusOr<RobotModel> CompileRobotProblem(const RobotProblem& problem,
   Model& model = out.model;
   model.name = problem.name;
   const size_t num_sites = problem.sites.size();
-  for (const RobotFacility& f : problem.facilities) {
-    model.unary_resources.push_back({"facility " + f.name, {}, {}, {}, {}});
+  // Every list sized before it is filled: growing them one push at a time copied a
+  // 100,000-job model's millions of activities and constraints about 20 times over.
+  size_t arm_total = 0;
+  size_t process_total = 0;
+  std::vector<size_t> arm_count(static_cast<size_t>(num_rovers), 0);
+  std::vector<size_t> leg_count(static_cast<size_t>(num_rovers), 0);
+  std::vector<size_t> facility_count(problem.facilities.size(), 0);
+  for (size_t j = 0; j < problem.jobs.size(); ++j) {
+    const RobotJob& job = problem.jobs[j];
+    const size_t arm_activities = 2 * job.operations.size() + (job.on_board ? 1 : 2);
+    arm_total += arm_activities;
+    process_total += job.operations.size();
+    arm_count[static_cast<size_t>(rover_of(j))] += arm_activities;
+    leg_count[static_cast<size_t>(rover_of(j))] += job.operations.size() + 1;
+    for (const RobotOperation& op : job.operations) {
+      if (op.facility >= 0 && static_cast<size_t>(op.facility) < facility_count.size()) {
+        ++facility_count[static_cast<size_t>(op.facility)];
+      }
+    }
+  }
+  model.activities.reserve(arm_total + process_total);
+  // Per job: three per operation (the trip to its unload, the process between unload
+  // and load), the trip to the destination and a release.
+  model.constraints.reserve(2 * problem.jobs.size() + 3 * process_total);
+  out.activities.reserve(arm_total + process_total);
+  out.job_activities.reserve(problem.jobs.size());
+  for (size_t f = 0; f < problem.facilities.size(); ++f) {
+    model.unary_resources.push_back({"facility " + problem.facilities[f].name, {}, {}, {}, {}});
+    model.unary_resources.back().activities.reserve(facility_count[f]);
   }
   for (int r = 0; r < num_rovers; ++r) {
     const RoverSpec& rover = problem.rovers[static_cast<size_t>(r)];
@@ -55,9 +82,12 @@ StatusOr<RobotModel> CompileRobotProblem(const RobotProblem& problem,
     arm.name = "arm " + rover.name;
     arm.setup_matrix = problem.travel[static_cast<size_t>(r)];
     arm.initial_setup = problem.travel[static_cast<size_t>(r)][static_cast<size_t>(rover.depot)];
+    arm.activities.reserve(arm_count[static_cast<size_t>(r)]);
+    arm.setup_class.reserve(arm_count[static_cast<size_t>(r)]);
     model.unary_resources.push_back(std::move(arm));
     out.capacity.push_back(static_cast<int>(model.cumulative_resources.size()));
     model.cumulative_resources.push_back({"capacity " + rover.name, rover.capacity, {}});
+    model.cumulative_resources.back().uses.reserve(leg_count[static_cast<size_t>(r)]);
     out.battery.push_back(static_cast<int>(model.reservoirs.size()));
     Reservoir battery;
     battery.name = "battery " + rover.name;
@@ -69,6 +99,7 @@ StatusOr<RobotModel> CompileRobotProblem(const RobotProblem& problem,
     battery.transition_energy = problem.transport_energy[static_cast<size_t>(r)];
     battery.initial_transition =
         problem.transport_energy[static_cast<size_t>(r)][static_cast<size_t>(rover.depot)];
+    battery.consumptions.reserve(arm_count[static_cast<size_t>(r)]);
     model.reservoirs.push_back(std::move(battery));
   }
 

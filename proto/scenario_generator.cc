@@ -15,7 +15,6 @@
 namespace roverloop::proto {
 namespace {
 
-constexpr int kMaxJobs = 10000;
 constexpr int kMaxFacilities = 1000;
 constexpr int kMaxCapacity = 1000;
 constexpr int64_t kSquareSide = 200;  // metres
@@ -72,6 +71,7 @@ core::MissionEnergyBounds BoundsOf(const Scenario& scenario) {
 core::Status ValidateGeneratorOptions(const GeneratorOptions& options) {
   std::string errors;
   CheckOption("jobs", options.jobs, 1, kMaxJobs, errors);
+  if (options.jobs > kMaxJobs) errors += " (the most a scenario may have: planning takes about 1 KB per activity)";
   CheckOption("facilities", options.facilities, 1, kMaxFacilities, errors);
   CheckOption("capacity", options.capacity, 1, kMaxCapacity, errors);
   CheckOption("rovers", options.rovers, 1, kMaxRovers, errors);
@@ -87,6 +87,11 @@ core::Status ValidateGeneratorOptions(const GeneratorOptions& options) {
   } else if (options.max_operations > options.facilities) {
     add("max_operations = " + std::to_string(options.max_operations) + " > facilities = " +
         std::to_string(options.facilities) + ": a job's operations are on distinct facilities");
+  }
+  if (options.jobs <= kMaxJobs && int64_t{options.jobs} * options.max_operations > kMaxOperations) {
+    add("jobs x max_operations = " + std::to_string(options.jobs) + " x " + std::to_string(options.max_operations) +
+        " = " + std::to_string(int64_t{options.jobs} * options.max_operations) + ": at most " +
+        std::to_string(kMaxOperations) + " operations in all (a scenario's limit); lower jobs or max_operations");
   }
   if (options.family == ScenarioFamily::kShared) {
     if (options.jobs < 2 * options.facilities) {

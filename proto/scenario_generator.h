@@ -35,7 +35,8 @@ enum class ScenarioFamily { kLaboratory, kShared };
 
 /// The parameters of a family; one seed is one instance.
 struct GeneratorOptions {
-  /// Number of jobs, in [1, 10000].
+  /// Number of jobs, in [1, kMaxJobs] (100,000), with jobs x max_operations at most
+  /// kMaxOperations (500,000; proto/scenario_validator.h).
   int jobs = 6;
   /// Number of laboratories (facilities, each on its own site), in [1, 1000].
   int facilities = 4;

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <system_error>
 #include <map>
+#include <unordered_map>
 #include <sstream>
 #include <vector>
 
@@ -80,13 +81,27 @@ core::StatusOr<std::string> ReadFile(const std::string& path) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) return core::Status::Error(path + ": cannot open the file for reading");
+  const std::string too_long = path + ": longer than " + std::to_string(kMaxScenarioFileBytes) +
+                               " bytes: not a scenario file (or split it)";
   std::string contents;
+  // A regular file is read in one piece into a string of its size (growing the string
+  // chunk by chunk copied a 30 MB scenario several times); a pipe or a device in chunks.
+  const std::uintmax_t size = std::filesystem::is_regular_file(path, error)
+                                  ? std::filesystem::file_size(path, error)
+                                  : 0;
+  if (!error && size > static_cast<std::uintmax_t>(kMaxScenarioFileBytes)) {
+    return core::Status::Error(too_long);
+  }
+  if (!error && size > 0) {
+    contents.resize(static_cast<size_t>(size));
+    in.read(contents.data(), static_cast<std::streamsize>(size));
+    contents.resize(static_cast<size_t>(in.gcount()));
+  }
   char buffer[1 << 16];
   while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
     contents.append(buffer, static_cast<size_t>(in.gcount()));
     if (static_cast<int64_t>(contents.size()) > kMaxScenarioFileBytes) {
-      return core::Status::Error(path + ": longer than " + std::to_string(kMaxScenarioFileBytes) +
-                                 " bytes: not a scenario file (or split it)");
+      return core::Status::Error(too_long);
     }
   }
   if (in.bad()) return core::Status::Error(path + ": error while reading the file");
@@ -171,8 +186,11 @@ core::StatusOr<core::RobotProblem> MakeRobotProblem(const Scenario& scenario) {
 
   core::RobotProblem problem;
   problem.name = scenario.name();
-  std::map<std::string, int> site_index;
-  std::map<std::string, int> facility_index;
+  std::unordered_map<std::string, int> site_index;
+  std::unordered_map<std::string, int> facility_index;
+  problem.sites.reserve(static_cast<size_t>(scenario.sites_size()));
+  problem.facilities.reserve(static_cast<size_t>(scenario.facilities_size()));
+  problem.jobs.reserve(static_cast<size_t>(scenario.jobs_size()));
   for (const Site& site : scenario.sites()) {
     site_index[site.name()] = static_cast<int>(problem.sites.size());
     problem.sites.push_back({site.name(), site.x(), site.y()});
@@ -186,6 +204,7 @@ core::StatusOr<core::RobotProblem> MakeRobotProblem(const Scenario& scenario) {
     robot_job.name = job.name();
     robot_job.origin = site_index.at(job.origin());
     robot_job.destination = site_index.at(job.destination());
+    robot_job.operations.reserve(static_cast<size_t>(job.operations_size()));
     for (const Operation& operation : job.operations()) {
       robot_job.operations.push_back(
           {facility_index.at(operation.facility()), operation.processing_time()});

@@ -204,28 +204,42 @@ void ValidateFacilities(const Scenario& scenario, const Names& names, ErrorList&
   }
 }
 
+// Jobs are most of a large scenario (100,000 in a generated one): a field's path is
+// spelled out only when the field is wrong.
 void ValidateJobs(const Scenario& scenario, const Names& names, ErrorList& errors) {
+  // Per facility, the job's first operation on it (-1: none yet); `visited` resets it.
+  std::vector<int> first_operation_on(static_cast<size_t>(scenario.facilities_size()), -1);
+  std::vector<int> visited;
   for (int i = 0; i < scenario.jobs_size(); ++i) {
     const Job& job = scenario.jobs(i);
     const Where where{"jobs", i, job.name()};
-    names.sites.Resolve(where.Field("origin"), job.origin(), errors);
-    names.sites.Resolve(where.Field("destination"), job.destination(), errors);
-    std::map<std::string, int> first_operation_on;  // facility name -> operation index
+    visited.clear();
+    if (names.sites.Find(job.origin()) < 0) names.sites.Resolve(where.Field("origin"), job.origin(), errors);
+    if (names.sites.Find(job.destination()) < 0) {
+      names.sites.Resolve(where.Field("destination"), job.destination(), errors);
+    }
     for (int k = 0; k < job.operations_size(); ++k) {
       const Operation& operation = job.operations(k);
       const std::string path = "operations[" + Num(k) + "]";
-      CheckTime(where.Field(path + ".processing_time"), operation.processing_time(), errors);
-      if (names.facilities.Resolve(where.Field(path + ".facility"), operation.facility(), errors) <
-          0) {
+      if (operation.processing_time() < 0 || operation.processing_time() > kMaxScenarioTime) {
+        CheckTime(where.Field(path + ".processing_time"), operation.processing_time(), errors);
+      }
+      const int facility = names.facilities.Find(operation.facility());
+      if (facility < 0) {
+        names.facilities.Resolve(where.Field(path + ".facility"), operation.facility(), errors);
         continue;
       }
-      const auto [it, inserted] = first_operation_on.emplace(operation.facility(), k);
-      if (!inserted) {
+      int& first = first_operation_on[static_cast<size_t>(facility)];
+      visited.push_back(facility);
+      if (first >= 0) {
         errors.Add(where.Self() + " visits facility " + Quote(operation.facility()) +
-                   " twice (operations[" + Num(it->second) + "] and " + path +
+                   " twice (operations[" + Num(first) + "] and " + path +
                    "): a job's operations are on distinct facilities");
+      } else {
+        first = k;
       }
     }
+    for (const int facility : visited) first_operation_on[static_cast<size_t>(facility)] = -1;
   }
 }
 
@@ -545,6 +559,18 @@ bool ValidateSizes(const Scenario& scenario, ErrorList& errors) {
   if (rovers > kMaxRovers) {
     errors.Add("rovers has " + Num(rovers) + " entries: at most " + Num(kMaxRovers) +
                "; split the scenario");
+    ok = false;
+  }
+  if (scenario.jobs_size() > kMaxJobs) {
+    errors.Add("jobs has " + Num(scenario.jobs_size()) + " entries: at most " + Num(kMaxJobs) +
+               " (planning takes about 1 KB per activity); split the scenario");
+    ok = false;
+  }
+  int64_t operations = 0;
+  for (const Job& job : scenario.jobs()) operations += job.operations_size();
+  if (operations > kMaxOperations) {
+    errors.Add("jobs have " + Num(operations) + " operations in all: at most " + Num(kMaxOperations) +
+               " (planning takes about 1 KB per activity); split the scenario");
     ok = false;
   }
   if (ok && rovers * sites * sites > kMaxTravelEntries) {

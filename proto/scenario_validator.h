@@ -33,13 +33,20 @@ inline constexpr int kMaxSites = 2000;
 inline constexpr int kMaxRovers = 100;
 /// Most entries rovers x sites x sites of those matrices (2 GB for the two of 8 bytes).
 inline constexpr int64_t kMaxTravelEntries = 125'000'000;
+/// Most jobs, and most operations of all jobs together, a scenario may have (also the
+/// generator's limits): planning takes about 1 KB per activity (a job has two arm
+/// activities plus three per operation); `plan` on 100,000 generated jobs of 3 or 4
+/// operations peaks at 1.3 GB, and these limits keep a plan within about 2 GB.
+inline constexpr int kMaxJobs = 100'000;
+inline constexpr int64_t kMaxOperations = 500'000;
 
 /// Checks every semantic rule of `scenario` and returns ok, or an error listing all
 /// the broken rules, one per line (at most about 50; a last line counts the rest).
 /// The rules, by part:
 /// - sizes, checked first (over a limit, nothing else is checked, as the other rules
-///   take sites x sites steps): at most kMaxSites sites, kMaxRovers rovers and
-///   kMaxTravelEntries rovers x sites x sites.
+///   take sites x sites steps): at most kMaxSites sites, kMaxRovers rovers,
+///   kMaxTravelEntries rovers x sites x sites, kMaxJobs jobs and kMaxOperations
+///   operations.
 /// - sites: at least one; unique non-empty names; finite coordinates within
 ///   +-kMaxCoordinate.
 /// - terrain: unique non-empty names; one region (rectangle with min < max, or polygon

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cstdint>
 #include <map>
+#include <unordered_map>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -73,7 +74,7 @@ class NameTable {
  private:
   std::string singular_;
   std::string plural_;
-  std::map<std::string, int> index_;
+  std::unordered_map<std::string, int> index_;  // never iterated: ordered_ lists them
   std::vector<std::string> ordered_;
 };
 

@@ -67,8 +67,14 @@ const std::vector<BadFlagCase> kCases = {
     {{"plan", "{scenario}", "--dispatch"}, "roverloop plan: --dispatch: 1 required TEXT:{auction,round-robin,central} missing"},
     {{"plan", "{scenario}", "--gantt", "/nonexistent/g.svg"}, "roverloop plan: cannot write '/nonexistent/g.svg'"},
     // generate
-    {{"generate", "--jobs", "0"}, "roverloop generate: jobs = 0: must be in [1, 10000]"},
-    {{"generate", "--jobs", "-1"}, "roverloop generate: jobs = -1: must be in [1, 10000]"},
+    {{"generate", "--jobs", "0"}, "roverloop generate: jobs = 0: must be in [1, 100000]"},
+    {{"generate", "--jobs", "-1"}, "roverloop generate: jobs = -1: must be in [1, 100000]"},
+    {{"generate", "--jobs", "100001"},
+     "roverloop generate: jobs = 100001: must be in [1, 100000] (the most a scenario may have: planning takes "
+     "about 1 KB per activity)"},
+    {{"generate", "--jobs", "100000", "--facilities", "8", "--max-operations", "6"},
+     "roverloop generate: jobs x max_operations = 100000 x 6 = 600000: at most 500000 operations in all (a "
+     "scenario's limit); lower jobs or max_operations"},
     {{"generate", "--facilities", "0"}, "roverloop generate: facilities = 0: must be in [1, 1000]"},
     {{"generate", "--capacity", "0"}, "roverloop generate: capacity = 0: must be in [1, 1000]"},
     {{"generate", "--rovers", "101"}, "roverloop generate: rovers = 101: must be in [1, 100]"},

@@ -134,12 +134,26 @@ TEST(ValidateGeneratorOptionsTest, NamesEachBadOption) {
   options.capacity = 0;
   options.max_operations = 6;
   EXPECT_EQ(ValidateGeneratorOptions(options).message(),
-            "jobs = 0: must be in [1, 10000]\n"
+            "jobs = 0: must be in [1, 100000]\n"
             "capacity = 0: must be in [1, 1000]\n"
             "max_operations = 6 > facilities = 4: a job's operations are on distinct facilities\n"
             "jobs = 0 < rovers = 1: a tight battery needs at least one job per rover (idle rovers' "
             "batteries "
             "would cover the mission)");
+  // Above the scenario's limits, the message names them and why.
+  options = GeneratorOptions();
+  options.jobs = kMaxJobs + 1;
+  EXPECT_EQ(ValidateGeneratorOptions(options).message(),
+            "jobs = 100001: must be in [1, 100000] (the most a scenario may have: planning takes about 1 KB "
+            "per activity)");
+  options.jobs = kMaxJobs;
+  options.facilities = 10;
+  options.max_operations = 6;
+  EXPECT_EQ(ValidateGeneratorOptions(options).message(),
+            "jobs x max_operations = 100000 x 6 = 600000: at most 500000 operations in all (a scenario's "
+            "limit); lower jobs or max_operations");
+  options.max_operations = 5;
+  EXPECT_TRUE(ValidateGeneratorOptions(options).ok());
   options = GeneratorOptions();
   options.min_operations = 3;
   options.max_operations = 2;

@@ -109,6 +109,35 @@ TEST(ValidateScenarioTest, JobVisitsAFacilityTwice) {
             "are on distinct facilities");
 }
 
+// Sizes come first: past kMaxJobs jobs or kMaxOperations operations nothing else is
+// checked (and nothing is built), with a message that names the limit.
+TEST(ValidateScenarioTest, TooManyJobsOrOperations) {
+  Scenario scenario = Base();
+  while (scenario.jobs_size() <= kMaxJobs) *scenario.add_jobs() = scenario.jobs(0);
+  EXPECT_EQ(Errors(scenario),
+            "jobs has 100001 entries: at most 100000 (planning takes about 1 KB per activity); split the "
+            "scenario");
+  scenario = Base();
+  int64_t operations = 0;
+  for (const Job& job : scenario.jobs()) operations += job.operations_size();
+  Job* job = scenario.mutable_jobs(0);
+  while (operations <= kMaxOperations) {
+    *job->add_operations() = job->operations(0);
+    ++operations;
+  }
+  EXPECT_EQ(Errors(scenario),
+            "jobs have 500001 operations in all: at most 500000 (planning takes about 1 KB per "
+            "activity); split the scenario");
+  // Jobs each on the same facilities are fine: a facility is visited twice only within a job.
+  scenario = Base();
+  for (int i = 0; i < 3; ++i) {
+    Job* copy = scenario.add_jobs();
+    *copy = scenario.jobs(0);
+    copy->set_name("copy" + std::to_string(i));
+  }
+  EXPECT_EQ(Errors(scenario), "ok");
+}
+
 TEST(ValidateScenarioTest, DuplicateNames) {
   Scenario scenario = Base(R"pb(
     sites { name: "c" x: 9 y: 9 }
