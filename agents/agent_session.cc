@@ -18,8 +18,10 @@ proto::Envelope Goodbye(const std::string& reason) {
 
 }  // namespace
 
-core::StatusOr<std::unique_ptr<AgentSession>> AgentSession::Create(const proto::Welcome& welcome) {
-  core::StatusOr<core::RobotProblem> problem = proto::MakeRobotProblem(welcome.scenario());
+core::StatusOr<std::unique_ptr<AgentSession>> AgentSession::Create(const proto::Welcome& welcome,
+                                                                   const core::RobotProblem* made) {
+  core::StatusOr<core::RobotProblem> problem =
+      made != nullptr ? core::StatusOr<core::RobotProblem>(*made) : proto::MakeRobotProblem(welcome.scenario());
   if (!problem.ok()) return core::Status::Error("the welcome's scenario: " + problem.status().message());
   int index = -1;
   std::string names;

@@ -30,8 +30,11 @@ class AgentSession {
  public:
   /// The session of the rover named in `welcome`, for its scenario and setup. Errors:
   /// the scenario does not make a robot problem; the rover is not one of its rovers
-  /// (or its index does not match).
-  static core::StatusOr<std::unique_ptr<AgentSession>> Create(const proto::Welcome& welcome);
+  /// (or its index does not match). `problem`, when not null, is what
+  /// proto::MakeRobotProblem made of welcome.scenario() already in this process (agents
+  /// of one host share it instead of validating and building it once each).
+  static core::StatusOr<std::unique_ptr<AgentSession>> Create(const proto::Welcome& welcome,
+                                                              const core::RobotProblem* problem = nullptr);
 
   /// Answers one request (see the file comment).
   proto::Envelope Handle(const proto::Envelope& request);

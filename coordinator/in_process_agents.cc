@@ -8,6 +8,8 @@
 #include <boost/asio/strand.hpp>
 #include <boost/asio/thread_pool.hpp>
 
+#include "proto/scenario_loader.h"
+
 namespace roverloop::coordinator {
 namespace {
 
@@ -89,7 +91,18 @@ InProcessAgents::~InProcessAgents() {
 }
 
 core::StatusOr<std::unique_ptr<AgentLink>> InProcessAgents::Connect(int rover, const proto::Welcome& welcome) {
-  core::StatusOr<std::unique_ptr<agents::AgentSession>> made = agents::AgentSession::Create(welcome);
+  std::string scenario = welcome.scenario().SerializeAsString();
+  if (!problem_ || scenario != problem_scenario_) {
+    problem_.reset();
+    // A scenario that does not make a problem: the session says why.
+    core::StatusOr<core::RobotProblem> problem = proto::MakeRobotProblem(welcome.scenario());
+    if (problem.ok()) {
+      problem_ = std::move(problem).value();
+      problem_scenario_ = std::move(scenario);
+    }
+  }
+  core::StatusOr<std::unique_ptr<agents::AgentSession>> made =
+      agents::AgentSession::Create(welcome, problem_ ? &*problem_ : nullptr);
   if (!made.ok()) return made.status();
   std::shared_ptr<agents::AgentSession> session = std::move(made).value();
   sessions_[rover] = session;

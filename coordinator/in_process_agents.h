@@ -8,6 +8,8 @@
 
 #include <map>
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "agents/agent_session.h"
 #include "coordinator/agent_link.h"
@@ -37,6 +39,11 @@ class InProcessAgents : public AgentConnector {
  private:
   std::unique_ptr<boost::asio::thread_pool> pool_;
   std::map<int, std::shared_ptr<agents::AgentSession>> sessions_;
+  // The robot problem of the last welcome's scenario (its bytes), made once for all the
+  // agents of a run: validating it and closing R travel matrices under shortest paths
+  // for each of R agents took 9% of planning a 64-rover fleet.
+  std::string problem_scenario_;
+  std::optional<core::RobotProblem> problem_;
 };
 
 }  // namespace roverloop::coordinator
