@@ -108,6 +108,21 @@ TEST(CliFlagValues, TimeLimitMustBeFiniteAndPositive) {
   }
 }
 
+// The limit holds for the whole command: when reading the input spends it, no search
+// starts, and the answer names the user's limit (not what was left of it), exit 2.
+TEST(CliFlagValues, TimeLimitSpentByReadingAnswersAtOnce) {
+  const std::regex said(
+      "no schedule within the time limit of 1e-09 s \\(reading the input took [0-9.e-]+ s of it\\): raise the "
+      "time limit");
+  const Outcome plan = RunRoverloop({"plan", kScenario, "--time-limit", "1e-9"});
+  EXPECT_EQ(plan.exit_code, 2);
+  EXPECT_TRUE(std::regex_search(plan.out, said)) << plan.out;
+  const Outcome solve = RunRoverloop({"solve", TinyJobShop(), "--format", "jsp", "--time-limit", "1e-9"});
+  EXPECT_EQ(solve.exit_code, 2);
+  EXPECT_TRUE(std::regex_search(solve.out, said)) << solve.out;
+  EXPECT_NE(solve.out.find("makespan    none"), std::string::npos) << solve.out;
+}
+
 TEST(CliFlagValues, SeedIsNotWrapped) {
   for (const std::string value : {"-1", "18446744073709551616", "1.5", "0x10"}) {
     const Outcome plan = RunRoverloop({"plan", kScenario, "--seed", value});
