@@ -36,16 +36,22 @@ core::StatusOr<Insertion> PlanJobs(const core::RobotProblem& problem, int rover,
   core::StatusOr<core::RobotModel> robot = core::CompileRobotProblem(*own);
   if (!robot.ok()) return robot.status();
   const core::Model& model = robot->model;
-  // Insertion: the plan's own orderings first, ESTA levels what is left; then ESTA
-  // from scratch.
-  for (const bool keep : {true, false}) {
-    if (!keep && kept.empty()) break;
+  // Insertion (the plan's own orderings, ESTA levels what is left), then appending (the
+  // same, the new job after every job of the plan), then ESTA from scratch.
+  std::vector<core::Precedence> appended = kept;
+  const core::ActivityId first = robot->job_activities.back().front();
+  for (size_t j = 0; j + 1 < robot->job_activities.size(); ++j) {
+    appended.push_back({core::EndOf(robot->job_activities[j].back()), core::StartOf(first), 0});
+  }
+  const std::vector<core::Precedence>* const postings[] = {&kept, &appended, nullptr};
+  for (const std::vector<core::Precedence>* posting : postings) {
+    if (posting != nullptr && kept.empty()) continue;
     core::StatusOr<core::PartialOrderSchedule> made = core::PartialOrderSchedule::Make(model);
     if (!made.ok()) return made.status();
     core::PartialOrderSchedule& pos = made.value();
-    if (keep) {
+    if (posting != nullptr) {
       const core::PointId points = model.num_points();
-      for (const core::Precedence& p : kept) {
+      for (const core::Precedence& p : *posting) {
         if (p.from != p.to && p.from < points && p.to < points) (void)pos.Post(p);
       }
     }

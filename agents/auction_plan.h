@@ -6,8 +6,12 @@
 /// are compiled after the plan's (CompileRobotProblem adds a job's activities in job
 /// order, so every kept precedence names the same time points), the plan's
 /// precedences are posted again, and extended ESTA levels what the new job brings.
-/// When that dead-ends, ESTA plans the whole set afresh, then randomized ESTA restarts
-/// (deterministic work, seeded from the run's seed and the rover's name). Commit()
+/// When that dead-ends (the plan's orderings leave the new item no room in the
+/// carrying capacity: on a 40-job plan this happened at every bid, and a fresh ESTA
+/// took a second), the job is appended: it starts once every job of the plan has
+/// ended, the plan's orderings kept. When that dead-ends too (the battery), ESTA plans
+/// the whole set afresh, then randomized ESTA restarts (deterministic work, seeded
+/// from the run's seed and the rover's name). Commit()
 /// makes the plan exactly what the bid computed, so a bid is what the plan becomes.
 
 #include <cstdint>
@@ -42,7 +46,7 @@ struct Insertion {
   std::vector<core::Precedence> posted;
 };
 
-/// Restarts of the randomized ESTA when insertion and a fresh ESTA both dead-end.
+/// Restarts of the randomized ESTA when insertion, appending and a fresh ESTA dead-end.
 inline constexpr int64_t kAuctionRestarts = 200;
 
 /// Plans `jobs` (indices into `problem.jobs`, in that order) for rover `rover` of
