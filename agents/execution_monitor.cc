@@ -28,29 +28,49 @@ struct Placed {
 /// of ghost index), each reservation starts no earlier than the one before it ends (the
 /// later one yields, as DESIGN.md's rule says); one that meets a breakdown while running
 /// is paused over it (its block covers the breakdown, which the facility then need not
-/// hold apart); one that would start during a breakdown starts as it ends. `covered[g]`
-/// tells that breakdown g lies inside a reservation's block.
+/// hold apart); one that would start during a breakdown, or while a process of this rover
+/// that has started there runs (`own`: their intervals [from, to) per facility, paused
+/// ones included; that item is at the facility, so the other yields), starts as it ends.
+/// `covered[g]` tells that breakdown g lies inside a reservation's block.
 std::vector<Placed> PlaceReservations(const std::vector<GhostActivity>& ghosts, const std::vector<bool>& absorbed,
-                                      std::vector<bool>& covered) {
+                                      const std::vector<std::vector<Placed>>& own, std::vector<bool>& covered) {
   std::vector<Placed> placed(ghosts.size());
   for (size_t g = 0; g < ghosts.size(); ++g) placed[g] = {ghosts[g].from, ghosts[g].to};
   covered.assign(ghosts.size(), false);
   auto live = [&](size_t g, GhostActivity::Kind kind) {
     return ghosts[g].kind == kind && !absorbed[g] && ghosts[g].to > ghosts[g].from;
   };
+  // What a reservation cannot overlap, per facility: the live breakdowns (their ghost
+  // index) and this rover's started processes (index -1), in order of start. They are
+  // disjoint: a breakdown that meets a started process is absorbed by it.
+  struct Obstacle {
+    Time from = 0;
+    Time to = 0;
+    int64_t breakdown = -1;
+  };
+  std::vector<std::vector<Obstacle>> obstacles(own.size());
+  for (size_t f = 0; f < own.size(); ++f) {
+    for (const Placed& p : own[f]) obstacles[f].push_back({p.from, p.to, -1});
+  }
   std::vector<size_t> reservations;
-  std::vector<size_t> breakdowns;
   for (size_t g = 0; g < ghosts.size(); ++g) {
     if (live(g, GhostActivity::Kind::kReservation)) reservations.push_back(g);
-    if (live(g, GhostActivity::Kind::kFacility)) breakdowns.push_back(g);
+    if (live(g, GhostActivity::Kind::kFacility)) {
+      obstacles[static_cast<size_t>(ghosts[g].facility)].push_back(
+          {ghosts[g].from, ghosts[g].to, static_cast<int64_t>(g)});
+    }
   }
-  auto by_start = [&](size_t a, size_t b) {
+  for (std::vector<Obstacle>& list : obstacles) {
+    std::sort(list.begin(), list.end(), [](const Obstacle& a, const Obstacle& b) {
+      return std::tuple(a.from, a.breakdown) < std::tuple(b.from, b.breakdown);
+    });
+  }
+  std::sort(reservations.begin(), reservations.end(), [&](size_t a, size_t b) {
     return std::tuple(ghosts[a].facility, ghosts[a].from, a) < std::tuple(ghosts[b].facility, ghosts[b].from, b);
-  };
-  std::sort(reservations.begin(), reservations.end(), by_start);
-  std::sort(breakdowns.begin(), breakdowns.end(), by_start);
+  });
   int facility = -1;
   Time cursor = 0;
+  std::vector<size_t> paused_by;  // the breakdowns the current block covers
   for (size_t g : reservations) {
     if (ghosts[g].facility != facility) {
       facility = ghosts[g].facility;
@@ -60,19 +80,21 @@ std::vector<Placed> PlaceReservations(const std::vector<GhostActivity>& ghosts, 
     const Time length = p.to - p.from;
     p.from = std::max(p.from, cursor);
     p.to = p.from + length;
-    // Breakdowns of one facility are disjoint (Sense merges those that touch), so one pass
-    // in order of start sees each one the block can meet.
-    for (size_t b : breakdowns) {
-      const GhostActivity& down = ghosts[b];
-      if (down.facility != facility || down.to <= p.from || down.from >= p.to) continue;
-      if (down.from > p.from) {
-        p.to += down.to - down.from;
-        covered[b] = true;
+    paused_by.clear();
+    // The obstacles are disjoint and in order of start, and the block only moves later:
+    // one pass sees each one it can meet.
+    for (const Obstacle& o : obstacles[static_cast<size_t>(facility)]) {
+      if (o.to <= p.from || o.from >= p.to) continue;
+      if (o.breakdown >= 0 && o.from > p.from) {
+        p.to += o.to - o.from;
+        paused_by.push_back(static_cast<size_t>(o.breakdown));
       } else {
-        p.from = down.to;
-        p.to = down.to + length;
+        p.from = o.to;
+        p.to = o.to + length;
+        paused_by.clear();
       }
     }
+    for (size_t b : paused_by) covered[b] = true;
     cursor = p.to;
   }
   return placed;
@@ -277,20 +299,19 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
   }
   // A process already running into a breakdown is paused by it: it absorbs the outage,
   // and the ghost is not posted (the facility is held by the process anyway).
-  // Another rover's reservation that a process of this rover already overlaps is
-  // stale (the world ran this one): it is not posted either.
   std::vector<bool> absorbed(ghosts_.size(), false);
+  auto overlaps = [&](ActivityId a, const GhostActivity& ghost) {
+    const ActivityFacts& f = facts_[static_cast<size_t>(a)];
+    return f.started && f.start < ghost.to && f.start + duration[static_cast<size_t>(a)] > ghost.from;
+  };
   for (size_t g = 0; g < ghosts_.size(); ++g) {
     const GhostActivity& ghost = ghosts_[g];
-    const bool breakdown = ghost.kind == GhostActivity::Kind::kFacility;
-    if (!breakdown && ghost.kind != GhostActivity::Kind::kReservation) continue;
+    if (ghost.kind != GhostActivity::Kind::kFacility) continue;
     for (ActivityId a : model.unary_resources[static_cast<size_t>(ghost.facility)].activities) {
-      const ActivityFacts& f = facts_[static_cast<size_t>(a)];
-      if (!f.started || f.start >= ghost.to || f.start + duration[static_cast<size_t>(a)] <= ghost.from) {
-        continue;
-      }
+      if (!overlaps(a, ghost)) continue;
       absorbed[g] = true;
-      if (breakdown && !f.done) duration[static_cast<size_t>(a)] += ghost.to - std::max(ghost.from, f.start);
+      const ActivityFacts& f = facts_[static_cast<size_t>(a)];
+      if (!f.done) duration[static_cast<size_t>(a)] += ghost.to - std::max(ghost.from, f.start);
     }
   }
   for (size_t a = 0; a < n; ++a) {
@@ -298,11 +319,29 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
     if (f.started && !f.done) duration[a] = std::max(duration[a], now - f.start);
     model.activities[a].duration = duration[a];
   }
+  // Another rover's reservation that a process of this rover already overlaps, as long
+  // as that process really lasts (its pauses and its overrun so far included), is stale
+  // (the world ran this one): it is not posted either.
+  for (size_t g = 0; g < ghosts_.size(); ++g) {
+    const GhostActivity& ghost = ghosts_[g];
+    if (ghost.kind != GhostActivity::Kind::kReservation) continue;
+    for (ActivityId a : model.unary_resources[static_cast<size_t>(ghost.facility)].activities) {
+      if (overlaps(a, ghost)) absorbed[g] = true;
+    }
+  }
+  // This rover's started processes, per facility: the reservations yield to them.
+  std::vector<std::vector<Placed>> own(catalog_->problem().facilities.size());
+  for (size_t f = 0; f < own.size(); ++f) {
+    for (ActivityId a : model.unary_resources[f].activities) {
+      const ActivityFacts& facts = facts_[static_cast<size_t>(a)];
+      if (facts.started) own[f].push_back({facts.start, facts.start + duration[static_cast<size_t>(a)]});
+    }
+  }
 
   // No arm activity starts before the battery has recharged the deficit of a loss.
   Time recharged = 0;
   std::vector<bool> covered;
-  const std::vector<Placed> placed = PlaceReservations(ghosts_, absorbed, covered);
+  const std::vector<Placed> placed = PlaceReservations(ghosts_, absorbed, own, covered);
   // The energy ghosts' consumptions, listed before the mission's: the world applies a
   // loss before the commands of the same cycle, and the resource levelling blames the
   // later entry of a tie, which must be an arm activity it can delay (a loss is fixed).

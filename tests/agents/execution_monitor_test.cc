@@ -4,6 +4,8 @@
 
 #include "agents/execution_monitor.h"
 
+#include "agents/rescheduling_manager.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -233,6 +235,72 @@ TEST(ExecutionMonitorTest, AReservationIsAGhostOnTheFacilityAndItsProcessFollows
     pinned |= c.from == core::EndOf(m.U1()) && c.to == core::StartOf(m.P1()) && c.lo == 0 && c.hi == 0;
   }
   EXPECT_TRUE(pinned) << "P1 starts as U1 ends: no item waits at a reserved facility";
+}
+
+// Reports that L0 and U1 ran as planned and P1 started at 19 on the lab (planned end 25).
+proto::Observation ProcessStarted(core::Time now) {
+  proto::Observation o;
+  o.set_time(now);
+  *o.add_reports() = Report(proto::ActionReport::LOAD_STARTED, 10, Ref("rock", proto::ActivityRef::LOAD, 0));
+  *o.add_reports() = Report(proto::ActionReport::LOAD_DONE, 12, Ref("rock", proto::ActivityRef::LOAD, 0));
+  *o.add_reports() = Report(proto::ActionReport::UNLOAD_STARTED, 17, Ref("rock", proto::ActivityRef::UNLOAD, 1));
+  *o.add_reports() = Report(proto::ActionReport::UNLOAD_DONE, 19, Ref("rock", proto::ActivityRef::UNLOAD, 1));
+  *o.add_reports() = Report(proto::ActionReport::PROCESS_STARTED, 19, Ref("rock", proto::ActivityRef::PROCESS, 1));
+  return o;
+}
+
+// Where MakeModel holds ghost g on the lab: [from, to), or {-1, -1} when it is not on it.
+std::pair<core::Time, core::Time> HeldOnTheLab(const RockMission& m, const core::Model& model, size_t g) {
+  const core::ActivityId id = m.catalog.num_activities() + static_cast<core::ActivityId>(g);
+  const std::vector<core::ActivityId>& lab = model.unary_resources[0].activities;
+  if (std::find(lab.begin(), lab.end(), id) == lab.end()) return {-1, -1};
+  for (const core::TemporalConstraint& c : model.constraints) {
+    if (c.from == core::kOrigin && c.to == core::StartOf(id) && c.lo == c.hi) {
+      return {c.lo, c.lo + model.activities[static_cast<size_t>(id)].duration};
+    }
+  }
+  return {-1, -1};
+}
+
+bool Schedulable(const core::Model& model, int mission_activities) {
+  ReschedulingOptions options;
+  options.plan_max_fail = 5;
+  options.plan_max_iterations = 20;
+  return ReschedulingManager(options, mission_activities).Plan(model).ok();
+}
+
+// The fleet fault campaign's failure (shared, 4 rovers, seed 1, central): a reservation
+// that began as this rover's process was to end, which a breakdown then paused past it.
+// It overlaps the paused process, so it is stale; held, fixed against a fixed process,
+// no schedule could exist ("no schedule repairs breakdown of facility 'lab2'").
+TEST(ExecutionMonitorTest, AReservationThatARunningProcessPausedByABreakdownOverlapsIsStale) {
+  const RockMission m;
+  ExecutionMonitor monitor(m.catalog, "r1");
+  monitor.AddReservation(0, 25, 35, "r2's reservation");
+  proto::Observation o = ProcessStarted(22);
+  *o.add_events() = Breakdown(22, "lab", 22, 27);
+  monitor.Sense(o, m.robot.model, m.Plan());
+  const core::Model model = monitor.MakeModel(22, -1);
+  EXPECT_EQ(model.activities[static_cast<size_t>(m.P1())].duration, 11) << "6, paused 5 by the breakdown";
+  EXPECT_EQ(HeldOnTheLab(m, model, 0), std::make_pair(core::Time{-1}, core::Time{-1})) << "stale: not held";
+  EXPECT_TRUE(Schedulable(model, m.catalog.num_activities()));
+}
+
+// A reservation that a breakdown pauses into the time of a process of this rover that has
+// started since yields to it: that item is at the facility.
+TEST(ExecutionMonitorTest, AReservationPushedOntoAStartedProcessStartsAsItEnds) {
+  const RockMission m;
+  ExecutionMonitor monitor(m.catalog, "r1");
+  monitor.AddReservation(0, 14, 18, "r2's reservation");
+  proto::Observation o = ProcessStarted(20);
+  *o.add_events() = Breakdown(20, "lab", 15, 17);
+  monitor.Sense(o, m.robot.model, m.Plan());
+  const core::Model model = monitor.MakeModel(20, -1);
+  // Paused by the breakdown it would run over [14, 20), into P1 from 19; after P1 (to 25).
+  EXPECT_EQ(HeldOnTheLab(m, model, 0), std::make_pair(core::Time{25}, core::Time{29}));
+  EXPECT_EQ(HeldOnTheLab(m, model, 1), std::make_pair(core::Time{15}, core::Time{17}))
+      << "the block no longer covers the breakdown: the lab holds it itself";
+  EXPECT_TRUE(Schedulable(model, m.catalog.num_activities()));
 }
 
 }  // namespace
