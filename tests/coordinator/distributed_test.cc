@@ -1,15 +1,18 @@
 // The distributed case end to end: the scenario's rovers as `roverloop agent`
 // processes joined over loopback TCP, the same trace as in one process, and agent
-// processes killed for real (SIGKILL) mid-run, restarted or not.
+// processes killed for real (SIGKILL) mid-run, restarted or not; reservations published
+// again after a breakdown's repair, the same in every layout.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <csignal>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "coordinator/agent_processes.h"
+#include "coordinator/in_process_agents.h"
 #include "coordinator/link_server.h"
 #include "coordinator/simulation.h"
 #include "proto/scenario_generator.h"
@@ -131,6 +134,80 @@ TEST(Distributed, AnAgentProcessKilledForGoodLeavesEveryJobDeliveredOrExplained)
     EXPECT_NE(job.why.find("on board 'r2'"), std::string::npos) << job.job << ": " << job.why;
   }
   EXPECT_EQ(result.completed, result.completed_jobs == 9);
+}
+
+// Two rovers sharing one laboratory (four jobs, one operation each), and a breakdown
+// from the middle of the first reservation of the fault-free plans to past the start of
+// the second: both rovers repair, and republish their reservations
+// (coordinator/reservation_table.h). The trace, republications and their collisions
+// included, is the same in process, on threads and in agent processes.
+TEST(Distributed, RepublishedReservationsGiveTheSameTraceInEveryLayout) {
+  proto::GeneratorOptions generator;
+  generator.family = proto::ScenarioFamily::kShared;
+  generator.rovers = 2;
+  generator.jobs = 4;
+  generator.facilities = 1;
+  generator.min_operations = 1;
+  generator.max_operations = 1;
+  generator.seed = 2;
+  const proto::Scenario scenario = proto::MakeGeneratedScenario(generator);
+  RunOptions options;
+  options.seed = 2;
+  struct Traced {
+    RunResult result;
+    std::vector<proto::FacilityReservation> planned;
+    int republished = 0;
+  };
+  auto run_in_process = [&](const RunOptions& given, int threads) {
+    Traced traced;
+    core::StatusOr<std::unique_ptr<Simulation>> sim = Simulation::Create(scenario, given);
+    EXPECT_TRUE(sim.ok()) << sim.status().message();
+    if (!sim.ok()) return traced;
+    InProcessAgents agents(threads);
+    traced.result = (*sim)->Run(
+        [&traced](const proto::TraceRecord& record) {
+          if (record.has_plan()) {
+            traced.planned.insert(traced.planned.end(), record.plan().reservations().begin(),
+                                  record.plan().reservations().end());
+          }
+          traced.republished += record.has_reservations();
+          return true;
+        },
+        agents);
+    return traced;
+  };
+  Traced plain = run_in_process(options, 0);
+  ASSERT_TRUE(plain.result.completed) << plain.result.failure;
+  EXPECT_EQ(plain.republished, 0) << "a fault-free run publishes its plans only";
+  std::sort(plain.planned.begin(), plain.planned.end(), [](const auto& a, const auto& b) { return a.from() < b.from(); });
+  ASSERT_GE(plain.planned.size(), 2u);
+  ASSERT_NE(plain.planned[0].rover(), plain.planned[1].rover()) << "the rovers must interleave on the laboratory";
+
+  proto::Event& breakdown = options.events.emplace_back();
+  breakdown.set_time((plain.planned[0].from() + plain.planned[0].to()) / 2);
+  breakdown.mutable_facility_breakdown()->set_facility(plain.planned[0].facility());
+  breakdown.mutable_facility_breakdown()->set_from(breakdown.time());
+  breakdown.mutable_facility_breakdown()->set_to(plain.planned[1].from() + 1);
+  const Traced inproc = run_in_process(options, 0);
+  ASSERT_TRUE(inproc.result.completed) << inproc.result.failure;
+  EXPECT_GT(inproc.republished, 0) << "no repair republished: the test proves nothing";
+  EXPECT_EQ(run_in_process(options, 2).result.trace_hash, inproc.result.trace_hash) << "threads";
+
+  Distributed d = Start(scenario, options);
+  ASSERT_TRUE(d.processes);
+  int republished = 0;
+  const RunResult result = d.sim->Run(
+      [&republished](const proto::TraceRecord& record) {
+        republished += record.has_reservations();
+        return true;
+      },
+      *d.server);
+  EXPECT_TRUE(result.completed) << result.failure;
+  EXPECT_EQ(republished, inproc.republished);
+  EXPECT_EQ(result.trace_hash, inproc.result.trace_hash) << "processes";
+  for (const AgentExit& exit : d.processes->WaitAll(std::chrono::seconds(20))) {
+    EXPECT_TRUE(exit.exited && exit.exit_code == 0) << exit.Describe();
+  }
 }
 
 }  // namespace
