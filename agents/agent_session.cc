@@ -18,9 +18,13 @@ proto::Envelope Goodbye(const std::string& reason) {
 
 }  // namespace
 
-core::StatusOr<std::unique_ptr<AgentSession>> AgentSession::Create(const proto::Welcome& welcome) {
-  core::StatusOr<core::RobotProblem> problem = proto::MakeRobotProblem(welcome.scenario());
-  if (!problem.ok()) return core::Status::Error("the welcome's scenario: " + problem.status().message());
+core::StatusOr<std::unique_ptr<AgentSession>> AgentSession::Create(const proto::Welcome& welcome,
+                                                                   std::shared_ptr<const core::RobotProblem> problem) {
+  if (problem == nullptr) {
+    core::StatusOr<core::RobotProblem> made = proto::MakeRobotProblem(welcome.scenario());
+    if (!made.ok()) return core::Status::Error("the welcome's scenario: " + made.status().message());
+    problem = std::make_shared<const core::RobotProblem>(std::move(made).value());
+  }
   int index = -1;
   std::string names;
   for (size_t r = 0; r < problem->rovers.size(); ++r) {
@@ -38,7 +42,7 @@ core::StatusOr<std::unique_ptr<AgentSession>> AgentSession::Create(const proto::
   std::unique_ptr<AgentSession> session(new AgentSession());
   session->rover_ = welcome.rover();
   session->rover_index_ = index;
-  session->problem_ = std::move(problem).value();
+  session->problem_ = std::move(problem);
   const proto::AgentSetup& setup = welcome.setup();
   session->options_.seed = setup.seed();
   session->options_.strategy =
@@ -86,7 +90,7 @@ proto::Envelope AgentSession::Plan(const proto::PlanRequest& request) {
   if (request.time() != 0 || request.history_size() > 0 || request.has_state()) return Resume(request);
   if (agent_ != nullptr) return refuse("rover '" + rover_ + "' already has a plan: a later plan needs a time and a state");
   std::map<std::string, int> index;
-  for (size_t j = 0; j < problem_.jobs.size(); ++j) index[problem_.jobs[j].name] = static_cast<int>(j);
+  for (size_t j = 0; j < problem_->jobs.size(); ++j) index[problem_->jobs[j].name] = static_cast<int>(j);
   std::vector<int> jobs;
   for (int k = 0; k < request.jobs_size(); ++k) {
     auto it = index.find(request.jobs(k));
@@ -97,7 +101,7 @@ proto::Envelope AgentSession::Plan(const proto::PlanRequest& request) {
     jobs.push_back(it->second);
   }
   if (jobs.empty()) return refuse("plan_request.jobs is empty: give the agent at least one job");
-  core::StatusOr<std::unique_ptr<RoverAgent>> created = RoverAgent::Create(problem_, rover_index_, options_, std::move(jobs));
+  core::StatusOr<std::unique_ptr<RoverAgent>> created = RoverAgent::Create(*problem_, rover_index_, options_, std::move(jobs));
   if (!created.ok()) return refuse(created.status().message());
   agent_ = std::move(created).value();
   agent_->HoldReservations({request.reservations().begin(), request.reservations().end()});
@@ -109,8 +113,8 @@ proto::Envelope AgentSession::Plan(const proto::PlanRequest& request) {
 }
 
 int AgentSession::JobIndex(const std::string& name) const {
-  for (size_t j = 0; j < problem_.jobs.size(); ++j) {
-    if (problem_.jobs[j].name == name) return static_cast<int>(j);
+  for (size_t j = 0; j < problem_->jobs.size(); ++j) {
+    if (problem_->jobs[j].name == name) return static_cast<int>(j);
   }
   return -1;
 }
@@ -119,7 +123,7 @@ proto::Envelope AgentSession::Bid(const proto::BidRequest& request) {
   proto::Envelope answer;
   proto::BidReply* reply = answer.mutable_bid_reply();
   if (!request.has_resume() && auction_ == nullptr) {
-    auction_ = std::make_unique<AuctionPlan>(problem_, rover_index_, options_.seed);
+    auction_ = std::make_unique<AuctionPlan>(*problem_, rover_index_, options_.seed);
   }
   for (int k = 0; k < request.jobs_size(); ++k) {
     proto::Bid* bid = reply->add_bids();
@@ -144,7 +148,7 @@ proto::Envelope AgentSession::Bid(const proto::BidRequest& request) {
         refuse("bid_request.resume.time = " + std::to_string(grown.time()) + ": must be >= 0");
         continue;
       }
-      core::StatusOr<ResumedProblem> resumed = MakeResumedProblem(problem_, rover_index_, grown);
+      core::StatusOr<ResumedProblem> resumed = MakeResumedProblem(*problem_, rover_index_, grown);
       if (!resumed.ok()) {
         refuse(resumed.status().message());
         continue;
@@ -183,7 +187,7 @@ proto::Envelope AgentSession::Award(const proto::Award& award) {
   const int job = JobIndex(award.job());
   if (job < 0) return refuse("award.job = '" + award.job() + "': not a job of the scenario");
   if (agent_ != nullptr) return refuse("rover '" + rover_ + "' has planned already: awards come before the plan");
-  if (auction_ == nullptr) auction_ = std::make_unique<AuctionPlan>(problem_, rover_index_, options_.seed);
+  if (auction_ == nullptr) auction_ = std::make_unique<AuctionPlan>(*problem_, rover_index_, options_.seed);
   auto cached = insertions_.find(job);
   Insertion insertion;
   if (cached != insertions_.end()) {
@@ -251,7 +255,7 @@ void ShiftEvent(proto::Event& e, core::Time by) {
 proto::Envelope AgentSession::Resume(const proto::PlanRequest& request) {
   proto::Envelope answer;
   proto::PlanReply* reply = answer.mutable_plan_reply();
-  core::StatusOr<ResumedProblem> resumed = MakeResumedProblem(problem_, rover_index_, request);
+  core::StatusOr<ResumedProblem> resumed = MakeResumedProblem(*problem_, rover_index_, request);
   if (!resumed.ok()) {
     reply->set_ok(false);
     reply->set_error(resumed.status().message());
@@ -335,7 +339,7 @@ proto::Envelope AgentSession::Cycle(const proto::Observation& observation) {
   // already. Publishing every change, also what propagation or a deviation's repair
   // moved, fed repairs back and forth between rovers: a fault-free 4-rover fleet ran
   // 54% over its plan (13251 planned, 20452 run), and merged with later plans one stalled.
-  if (problem_.rovers.size() > 1 && repaired && seen.events_size() > 0 && !observation.has_reservations()) {
+  if (problem_->rovers.size() > 1 && repaired && seen.events_size() > 0 && !observation.has_reservations()) {
     std::vector<proto::FacilityReservation> now = CalcReservations();
     auto same = [](const proto::FacilityReservation& a, const proto::FacilityReservation& b) {
       return a.SerializeAsString() == b.SerializeAsString();
@@ -368,7 +372,7 @@ proto::Envelope AgentSession::Report() const {
     }
     *report->mutable_activities() = std::move(kept);
   }
-  for (int j : agent_->jobs()) report->add_jobs(problem_.jobs[static_cast<size_t>(j)].name);
+  for (int j : agent_->jobs()) report->add_jobs(problem_->jobs[static_cast<size_t>(j)].name);
   const core::Schedule& schedule = agent_->schedule();
   for (size_t a = 0; a < r.activities.size(); ++a) {
     const ActivityExecution& e = r.activities[a];

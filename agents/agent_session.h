@@ -30,14 +30,20 @@ class AgentSession {
  public:
   /// The session of the rover named in `welcome`, for its scenario and setup. Errors:
   /// the scenario does not make a robot problem; the rover is not one of its rovers
-  /// (or its index does not match).
-  static core::StatusOr<std::unique_ptr<AgentSession>> Create(const proto::Welcome& welcome);
+  /// (or its index does not match). `problem`, when given, is the robot problem of the
+  /// welcome's scenario (proto::MakeRobotProblem), made already: the sessions of one
+  /// host share it instead of each making its own (a large fleet's travel matrices are
+  /// most of a session's start).
+  static core::StatusOr<std::unique_ptr<AgentSession>> Create(
+      const proto::Welcome& welcome, std::shared_ptr<const core::RobotProblem> problem = nullptr);
 
   /// Answers one request (see the file comment).
   proto::Envelope Handle(const proto::Envelope& request);
 
   const std::string& rover() const { return rover_; }
   int rover_index() const { return rover_index_; }
+  /// The robot problem of the scenario, to share with the host's other sessions.
+  const std::shared_ptr<const core::RobotProblem>& problem() const { return problem_; }
   /// The agent once planned, else null: for tests and tools that inspect an agent in
   /// their own process, never for the coordinator's loop.
   const RoverAgent* agent() const { return agent_.get(); }
@@ -58,7 +64,7 @@ class AgentSession {
 
   std::string rover_;
   int rover_index_ = -1;
-  core::RobotProblem problem_;
+  std::shared_ptr<const core::RobotProblem> problem_;
   AgentOptions options_;
   std::unique_ptr<RoverAgent> agent_;
   // The auction plan (made at the first call for bids), and the insertions computed

@@ -89,8 +89,17 @@ InProcessAgents::~InProcessAgents() {
 }
 
 core::StatusOr<std::unique_ptr<AgentLink>> InProcessAgents::Connect(int rover, const proto::Welcome& welcome) {
-  core::StatusOr<std::unique_ptr<agents::AgentSession>> made = agents::AgentSession::Create(welcome);
+  // Every rover's welcome carries the one scenario: its robot problem (travel matrices
+  // over every site, for every rover) is made once, not once per agent.
+  std::string scenario = welcome.scenario().SerializeAsString();
+  const bool same = problem_ != nullptr && scenario == scenario_;
+  core::StatusOr<std::unique_ptr<agents::AgentSession>> made =
+      agents::AgentSession::Create(welcome, same ? problem_ : nullptr);
   if (!made.ok()) return made.status();
+  if (!same) {
+    problem_ = (*made)->problem();
+    scenario_ = std::move(scenario);
+  }
   std::shared_ptr<agents::AgentSession> session = std::move(made).value();
   sessions_[rover] = session;
   return std::unique_ptr<AgentLink>(std::make_unique<InProcessLink>(session, pool_.get()));

@@ -4,10 +4,12 @@
 /// what would cross a socket. With threads > 0 the sessions work on a pool of that many
 /// threads (an Asio thread_pool, one strand per agent), so the agents of one cycle work
 /// in parallel; the host still takes their answers in rover order, so the trace is the
-/// same with any number of threads.
+/// same with any number of threads. The sessions share one robot problem of the
+/// scenario (AgentSession::Create), made at the first connection.
 
 #include <map>
 #include <memory>
+#include <string>
 
 #include "agents/agent_session.h"
 #include "coordinator/agent_link.h"
@@ -37,6 +39,9 @@ class InProcessAgents : public AgentConnector {
  private:
   std::unique_ptr<boost::asio::thread_pool> pool_;
   std::map<int, std::shared_ptr<agents::AgentSession>> sessions_;
+  // The robot problem the sessions share, and the serialized scenario it was made of.
+  std::shared_ptr<const core::RobotProblem> problem_;
+  std::string scenario_;
 };
 
 }  // namespace roverloop::coordinator
