@@ -45,7 +45,7 @@ def fleet_scaling(roverloop, work):
     out = run_script("fleet-scaling", roverloop, "--quick", "--central-max", "2", "--out", work)
     columns = ["rovers", "jobs", "facilities", "dispatch", "delivered", "makespan_planned", "makespan",
                "lower_bound", "makespan_over_bound", "jobs_per_1000", "repairs", "messages", "auction_rounds",
-               "bids", "wall_s", "real_time_factor", "note"]
+               "bids", "wall_s", "cpu_s", "real_time_factor", "note"]
     rows = read_csv(os.path.join(work, "fleet-scaling.csv"), columns)
     check([(r["rovers"], r["dispatch"]) for r in rows] ==
           [(str(n), rule) for n in (1, 2, 4) for rule in ("auction", "round-robin", "central")],
@@ -64,6 +64,7 @@ def fleet_scaling(roverloop, work):
         check(abs(float(r["jobs_per_1000"]) - 1000 * jobs / span) < 1e-2, f"{what}: jobs_per_1000")
         check(int(r["makespan_planned"]) >= bound, f"{what}: planned makespan below the bound")
         check(float(r["wall_s"]) > 0 and float(r["real_time_factor"]) > 0, f"{what}: wall time")
+        check(float(r["cpu_s"]) > 0, f"{what}: CPU time")
         check(int(r["messages"]) > 0 and int(r["repairs"]) >= 0, f"{what}: messages, repairs")
         auction_rounds = int(r["auction_rounds"])
         check((auction_rounds >= jobs) if (r["dispatch"] == "auction" and n > 1) else auction_rounds == 0,
