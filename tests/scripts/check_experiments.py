@@ -86,7 +86,7 @@ def fault_campaign(roverloop, work):
                         "missions_failed", "growth_mean_pct", "growth_worst_pct", "repairs_per_run"])
     run_columns = ["kind", "dispatch", "seed", "faults", "delivered", "jobs", "completion", "completed", "makespan",
                    "baseline_makespan", "lower_bound", "growth_pct", "repairs", "agents_lost", "rovers_disabled",
-                   "failed", "failure", "trace_hash"]
+                   "lost_on_board", "failed", "failure", "trace_hash"]
     runs = read_csv(os.path.join(work, "fault-campaign-runs.csv"), run_columns)
     check([(r["kind"], r["dispatch"]) for r in summary] == [(k, d) for k in kinds for d in rules],
           f"fault-campaign: summary rows {[(r['kind'], r['dispatch']) for r in summary]}")
@@ -113,6 +113,9 @@ def fault_campaign(roverloop, work):
         check((r["failed"] == "1") == (r["failure"] != "") and not (r["failed"] == "1" and r["completed"] == "1"),
               f"{what}: failed {r['failed']}, failure {r['failure']!r}")
         check(len(r["trace_hash"]) == 16, f"{what}: trace hash {r['trace_hash']!r}")
+        check(0 <= int(r["lost_on_board"]) <= jobs - delivered, f"{what}: {r['lost_on_board']} lost on board")
+        if r["kind"] not in ("agent_lost", "rover_disabled"):
+            check(r["lost_on_board"] == "0", f"{what}: items lost on board without a rover lost")
     check(any(r["kind"] == "agent_lost" and r["agents_lost"] == "1" for r in runs),
           "fault-campaign: no agent was lost in the agent_lost runs (the relay never cut a link)")
     for s in summary:
