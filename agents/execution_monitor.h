@@ -18,7 +18,11 @@
 ///    is a ghost activity fixed at [t1, t2) on the facility's unary resource; the
 ///    agent's own processes there that are not under way yet then start as their
 ///    unloads end (no item waits at a facility another rover has reserved, so the
-///    world, which processes items in arrival order, runs them as planned);
+///    world, which processes items in arrival order, runs them as planned); one that
+///    a process of this rover already overlaps, as long as that process really runs
+///    (its pauses and overrun included), is stale and not held; one that a breakdown
+///    or another reservation pushes onto such a process starts as it ends (that item
+///    is at the facility);
 ///  - a capacity loss is a ghost use of the rover's carrying capacity over [t1, t2);
 ///  - an energy loss (or a sensed battery below the predicted level) is a ghost
 ///    consumption of the battery at a zero-length ghost activity fixed at its time;
