@@ -606,9 +606,13 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
         if (std::find(slots[r].jobs.begin(), slots[r].jobs.end(), static_cast<int>(j)) != slots[r].jobs.end()) {
           outcome.rover = names[r];
           if (!outcome.delivered) {
+            // A rover disabled in the middle of a load keeps the item in its arm for good
+            // (world.h: an arm action under way never ends), though it lies at the site.
+            const std::string gripped =
+                items[j].busy && items[j].on_board.empty() ? ", held by the arm of rover " + names[r] : "";
             outcome.why = slots[r].disabled
-                              ? "its item " + items[j].where + ", and rover " + names[r] + " was disabled at t=" +
-                                    std::to_string(slots[r].disabled_at)
+                              ? "its item " + items[j].where + gripped + ", and rover " + names[r] +
+                                    " was disabled at t=" + std::to_string(slots[r].disabled_at)
                           : slots[r].lost ? "its item " + items[j].where + ", and rover " + names[r] +
                                                 "'s agent was lost at t=" + std::to_string(slots[r].lost_at) +
                                                 " (" + slots[r].lost_reason + ")"
