@@ -45,7 +45,7 @@ def fleet_scaling(roverloop, work):
     out = run_script("fleet-scaling", roverloop, "--quick", "--central-max", "2", "--out", work)
     columns = ["rovers", "jobs", "facilities", "dispatch", "delivered", "makespan_planned", "makespan",
                "lower_bound", "makespan_over_bound", "jobs_per_1000", "repairs", "messages", "auction_rounds",
-               "bids", "wall_s", "real_time_factor", "note"]
+               "bids", "wall_s", "cpu_s", "real_time_factor", "note"]
     rows = read_csv(os.path.join(work, "fleet-scaling.csv"), columns)
     check([(r["rovers"], r["dispatch"]) for r in rows] ==
           [(str(n), rule) for n in (1, 2, 4) for rule in ("auction", "round-robin", "central")],
@@ -64,6 +64,7 @@ def fleet_scaling(roverloop, work):
         check(abs(float(r["jobs_per_1000"]) - 1000 * jobs / span) < 1e-2, f"{what}: jobs_per_1000")
         check(int(r["makespan_planned"]) >= bound, f"{what}: planned makespan below the bound")
         check(float(r["wall_s"]) > 0 and float(r["real_time_factor"]) > 0, f"{what}: wall time")
+        check(float(r["cpu_s"]) > 0, f"{what}: CPU time")
         check(int(r["messages"]) > 0 and int(r["repairs"]) >= 0, f"{what}: messages, repairs")
         auction_rounds = int(r["auction_rounds"])
         check((auction_rounds >= jobs) if (r["dispatch"] == "auction" and n > 1) else auction_rounds == 0,
@@ -85,7 +86,7 @@ def fault_campaign(roverloop, work):
                         "missions_failed", "growth_mean_pct", "growth_worst_pct", "repairs_per_run"])
     run_columns = ["kind", "dispatch", "seed", "faults", "delivered", "jobs", "completion", "completed", "makespan",
                    "baseline_makespan", "lower_bound", "growth_pct", "repairs", "agents_lost", "rovers_disabled",
-                   "failed", "failure", "trace_hash"]
+                   "lost_on_board", "failed", "failure", "trace_hash"]
     runs = read_csv(os.path.join(work, "fault-campaign-runs.csv"), run_columns)
     check([(r["kind"], r["dispatch"]) for r in summary] == [(k, d) for k in kinds for d in rules],
           f"fault-campaign: summary rows {[(r['kind'], r['dispatch']) for r in summary]}")
@@ -112,6 +113,9 @@ def fault_campaign(roverloop, work):
         check((r["failed"] == "1") == (r["failure"] != "") and not (r["failed"] == "1" and r["completed"] == "1"),
               f"{what}: failed {r['failed']}, failure {r['failure']!r}")
         check(len(r["trace_hash"]) == 16, f"{what}: trace hash {r['trace_hash']!r}")
+        check(0 <= int(r["lost_on_board"]) <= jobs - delivered, f"{what}: {r['lost_on_board']} lost on board")
+        if r["kind"] not in ("agent_lost", "rover_disabled"):
+            check(r["lost_on_board"] == "0", f"{what}: items lost on board without a rover lost")
     check(any(r["kind"] == "agent_lost" and r["agents_lost"] == "1" for r in runs),
           "fault-campaign: no agent was lost in the agent_lost runs (the relay never cut a link)")
     for s in summary:
