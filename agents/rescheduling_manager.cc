@@ -55,11 +55,19 @@ core::Status ReschedulingManager::Plan(const core::Model& model, const core::Sch
 }
 
 int ReschedulingManager::Repost(core::PartialOrderSchedule& pos) const {
-  int dropped = 0;
   const core::PointId points = pos.model().num_points();
+  std::vector<core::Precedence> valid;
+  valid.reserve(kept_.size());
   for (const core::Precedence& p : kept_) {
-    // A precedence that the new facts contradict is dropped; ESTA re-levels its conflict.
-    if (p.from == p.to || p.from >= points || p.to >= points || !pos.Post(p)) ++dropped;
+    if (p.from != p.to && p.from < points && p.to < points) valid.push_back(p);
+  }
+  int dropped = static_cast<int>(kept_.size() - valid.size());
+  // Usually the new facts contradict none of them: all posted at once, propagated once.
+  if (pos.PostAll(valid)) return dropped;
+  // Otherwise one by one, in order: a precedence that the new facts (with the ones
+  // kept before it) contradict is dropped; ESTA re-levels its conflict.
+  for (const core::Precedence& p : valid) {
+    if (!pos.Post(p)) ++dropped;
   }
   return dropped;
 }

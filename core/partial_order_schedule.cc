@@ -29,15 +29,32 @@ StatusOr<PartialOrderSchedule> PartialOrderSchedule::Make(const Model& model) {
 
 bool PartialOrderSchedule::Post(const Precedence& precedence, int with) {
   ROVERLOOP_CHECK(precedence.from != precedence.to);
+  ROVERLOOP_CHECK(with < num_posted());
   const EdgeId edge = network_.Post(precedence.to, precedence.from, -precedence.lag);
   if (edge == kNoEdge) return false;
+  Remember(precedence, edge, with);
+  return true;
+}
+
+bool PartialOrderSchedule::PostAll(std::span<const Precedence> precedences) {
+  std::vector<TemporalNetwork::Distance> distances;
+  distances.reserve(precedences.size());
+  for (const Precedence& p : precedences) {
+    ROVERLOOP_CHECK(p.from != p.to);
+    distances.push_back({p.to, p.from, -p.lag});
+  }
+  std::vector<EdgeId> edges;
+  if (!network_.PostAll(distances, edges)) return false;
+  for (size_t i = 0; i < precedences.size(); ++i) Remember(precedences[i], edges[i], -1);
+  return true;
+}
+
+void PartialOrderSchedule::Remember(const Precedence& precedence, EdgeId edge, int with) {
   if (static_cast<size_t>(edge) >= posted_of_edge_.size()) {
     posted_of_edge_.resize(static_cast<size_t>(edge) + 1, -1);
   }
   posted_of_edge_[edge] = static_cast<int>(posted_.size());
-  ROVERLOOP_CHECK(with < num_posted());
   posted_.push_back({precedence, edge, with >= 0 ? posted_[static_cast<size_t>(with)].group : next_group_++});
-  return true;
 }
 
 void PartialOrderSchedule::Retract(std::span<const int> indices) {

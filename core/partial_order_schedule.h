@@ -34,6 +34,10 @@ class PartialOrderSchedule {
   /// precedence's group: precedences posted together as one decision are retracted
   /// together (-1: a group of its own).
   bool Post(const Precedence& precedence, int with = -1);
+  /// Posts all of `precedences`, each a group of its own, propagating once
+  /// (TemporalNetwork::PostAll): the same as posting them one by one when together
+  /// they are consistent. Returns false, changing nothing, when they are not.
+  bool PostAll(std::span<const Precedence> precedences);
   /// Lowers the horizon (TemporalNetwork::TightenHorizon); false when it cannot be met.
   bool TightenHorizon(Time horizon) { return network_.TightenHorizon(horizon); }
   /// The network's change log (TemporalNetwork::LogChanges, TakeChanges).
@@ -73,6 +77,7 @@ class PartialOrderSchedule {
   TemporalNetwork network_;
   std::vector<Posted> posted_;
   std::vector<int> posted_of_edge_;  // EdgeId -> index in posted_, or -1
+  void Remember(const Precedence& precedence, EdgeId edge, int with);
   int64_t next_group_ = 0;
 };
 

@@ -179,7 +179,7 @@ void TemporalNetwork::Unlink(std::vector<EdgeId>& list, EdgeId e) {
   list.pop_back();
 }
 
-EdgeId TemporalNetwork::Post(PointId from, PointId to, Time distance) {
+EdgeId TemporalNetwork::AddEdge(PointId from, PointId to, Time distance) {
   ROVERLOOP_CHECK(from >= 0 && from < num_points() && to >= 0 && to < num_points());
   ROVERLOOP_CHECK(from != to);  // PostInterval handles a point against itself
   EdgeId e;
@@ -194,7 +194,19 @@ EdgeId TemporalNetwork::Post(PointId from, PointId to, Time distance) {
   out_[from].push_back(e);
   in_[to].push_back(e);
   ++num_live_edges_;
+  return e;
+}
 
+void TemporalNetwork::RemoveEdge(EdgeId e) {
+  Unlink(out_[edges_[e].from], e);
+  Unlink(in_[edges_[e].to], e);
+  edges_[e].live = false;
+  free_edges_.push_back(e);
+  --num_live_edges_;
+}
+
+EdgeId TemporalNetwork::Post(PointId from, PointId to, Time distance) {
+  const EdgeId e = AddEdge(from, to, distance);
   ++stamp_;
   trail_.clear();
   if (PropagateUpper(e) && PropagateLower(e)) {
@@ -203,12 +215,89 @@ EdgeId TemporalNetwork::Post(PointId from, PointId to, Time distance) {
     return e;
   }
   Rollback();
-  Unlink(out_[from], e);
-  Unlink(in_[to], e);
-  edges_[e].live = false;
-  free_edges_.push_back(e);
-  --num_live_edges_;
+  RemoveEdge(e);
   return kNoEdge;
+}
+
+bool TemporalNetwork::PostAll(std::span<const Distance> distances, std::vector<EdgeId>& edges) {
+  edges.clear();
+  if (distances.empty()) return true;
+  for (const Distance& d : distances) edges.push_back(AddEdge(d.from, d.to, d.distance));
+  ++stamp_;
+  trail_.clear();
+  if (PropagateBatch(edges)) {
+    LogTrail();
+    trail_.clear();
+    return true;
+  }
+  Rollback();
+  // Freed in reverse, so that the free list is as before and the ids of later posts
+  // are the ones they would have been.
+  for (auto it = edges.rbegin(); it != edges.rend(); ++it) RemoveEdge(*it);
+  edges.clear();
+  return false;
+}
+
+bool TemporalNetwork::PropagateBatch(std::span<const EdgeId> edges) {
+  const int n = num_points();
+  settled_.assign(static_cast<size_t>(n), 0);
+  std::vector<PointId>& initial = order_;
+  initial.clear();
+  // Upper bounds: from the source of every new edge, as the edges that leave it may
+  // now lower the bound of their ends.
+  for (EdgeId e : edges) {
+    const PointId from = edges_[e].from;
+    if (!in_queue_[from]) {
+      in_queue_[from] = 1;
+      initial.push_back(from);
+    }
+  }
+  for (PointId p : initial) in_queue_[p] = 0;
+  // As RecomputeAll: latest ub first, nearly a topological order of what they move.
+  std::sort(initial.begin(), initial.end(),
+            [&](PointId a, PointId b) { return ub_[a] != ub_[b] ? ub_[a] > ub_[b] : a < b; });
+  bool ok = Drain(initial, [&](PointId x) {
+    if (++settled_[x] > n) return false;
+    for (EdgeId out : out_[x]) {
+      const Edge& next = edges_[out];
+      const Time candidate = ub_[x] + next.distance;
+      if (candidate >= ub_[next.to]) continue;
+      if (candidate < lb_[next.to]) return false;
+      Record(next.to);
+      ub_[next.to] = candidate;
+      ++work_;
+      Enqueue(next.to);
+    }
+    return true;
+  });
+  if (!ok) return false;
+  std::fill(settled_.begin(), settled_.end(), 0);
+  initial.clear();
+  for (EdgeId e : edges) {
+    const PointId to = edges_[e].to;
+    if (!in_queue_[to]) {
+      in_queue_[to] = 1;
+      initial.push_back(to);
+    }
+  }
+  for (PointId p : initial) in_queue_[p] = 0;
+  std::sort(initial.begin(), initial.end(),
+            [&](PointId a, PointId b) { return lb_[a] != lb_[b] ? lb_[a] < lb_[b] : a < b; });
+  ok = Drain(initial, [&](PointId x) {
+    if (++settled_[x] > n) return false;
+    for (EdgeId in : in_[x]) {
+      const Edge& prev = edges_[in];
+      const Time candidate = lb_[x] - prev.distance;
+      if (candidate <= lb_[prev.from]) continue;
+      if (candidate > ub_[prev.from]) return false;
+      Record(prev.from);
+      lb_[prev.from] = candidate;
+      ++work_;
+      Enqueue(prev.from);
+    }
+    return true;
+  });
+  return ok;
 }
 
 bool TemporalNetwork::PostInterval(PointId from, PointId to, Time lo, Time hi,
@@ -242,11 +331,7 @@ void TemporalNetwork::Retract(std::span<const EdgeId> edges) {
   for (EdgeId e : edges) {
     if (e == kNoEdge) continue;
     ROVERLOOP_CHECK(e >= 0 && e < static_cast<EdgeId>(edges_.size()) && edges_[e].live);
-    Unlink(out_[edges_[e].from], e);
-    Unlink(in_[edges_[e].to], e);
-    edges_[e].live = false;
-    free_edges_.push_back(e);
-    --num_live_edges_;
+    RemoveEdge(e);
   }
   RecomputeAll();
   changed_all_ = logging_;
@@ -275,6 +360,7 @@ void TemporalNetwork::RecomputeAll() {
         Enqueue(next.to);
       }
     }
+    return true;
   });
   for (PointId p = 0; p < n; ++p) order_[p] = p;
   std::sort(order_.begin(), order_.end(),
@@ -289,14 +375,15 @@ void TemporalNetwork::RecomputeAll() {
         Enqueue(prev.from);
       }
     }
+    return true;
   });
   ROVERLOOP_CHECK(lb_[kOrigin] == 0 && ub_[kOrigin] == 0);
 }
 
 template <typename Relax>
-void TemporalNetwork::Drain(const std::vector<PointId>& initial, Relax relax) {
+bool TemporalNetwork::Drain(const std::vector<PointId>& initial, Relax relax) {
   ring_.assign(initial.begin(), initial.end());
-  ring_.resize(std::max<size_t>(initial.size() + 1, 16));
+  ring_.resize(std::max<size_t>(static_cast<size_t>(num_points()) + 1, 16));
   ring_head_ = 0;
   ring_size_ = initial.size();
   for (PointId p : initial) in_queue_[p] = 1;
@@ -305,8 +392,15 @@ void TemporalNetwork::Drain(const std::vector<PointId>& initial, Relax relax) {
     ring_head_ = (ring_head_ + 1) % ring_.size();
     --ring_size_;
     in_queue_[x] = 0;
-    relax(x);
+    if (!relax(x)) {
+      for (; ring_size_ > 0; --ring_size_) {
+        in_queue_[ring_[ring_head_]] = 0;
+        ring_head_ = (ring_head_ + 1) % ring_.size();
+      }
+      return false;
+    }
   }
+  return true;
 }
 
 void TemporalNetwork::Enqueue(PointId p) {

@@ -31,6 +31,19 @@ class TemporalNetwork {
   /// inconsistent (a negative cycle); the network is then exactly as before the call.
   EdgeId Post(PointId from, PointId to, Time distance);
 
+  /// A distance constraint `t(to) - t(from) <= distance`, for PostAll.
+  struct Distance {
+    PointId from = kOrigin;
+    PointId to = kOrigin;
+    Time distance = 0;
+  };
+  /// Posts all of `distances` and propagates once (each bound settles once instead of
+  /// once per constraint). All or nothing: returns false, leaving the network as it
+  /// was, when they make it inconsistent together. On success `edges` receives their
+  /// ids, the ones that posting them one by one, in order, would give; the bounds are
+  /// the same too, only propagation_work() differs.
+  bool PostAll(std::span<const Distance> distances, std::vector<EdgeId>& edges);
+
   /// Posts `lo <= t(to) - t(from) <= hi` as two distances (either may be kNoBound).
   /// All or nothing: on inconsistency returns false and leaves the network as it was.
   /// `edges`, when given, receives the ids posted (kNoEdge for a missing side).
@@ -86,14 +99,21 @@ class TemporalNetwork {
   bool PropagateLower(EdgeId e);
   /// Drains queue_ forward; fails on a ub below its lb or on reaching `source`.
   bool DrainUpper(PointId source);
+  /// Relaxes the ubs forward, then the lbs backward, from the ends of the new `edges`;
+  /// false on a ub below its lb or a point dequeued more than num_points() times in
+  /// one direction (a negative cycle that misses the origin).
+  bool PropagateBatch(std::span<const EdgeId> edges);
+  EdgeId AddEdge(PointId from, PointId to, Time distance);
+  void RemoveEdge(EdgeId e);
   void Record(PointId p);
   void Rollback();
   void Unlink(std::vector<EdgeId>& list, EdgeId e);
   void RecomputeAll();
   /// FIFO label correction over ring_, starting from `initial`; `relax(x)` calls
-  /// Enqueue for every point whose bound it changes.
+  /// Enqueue for every point whose bound it changes and returns false to stop (Drain
+  /// then returns false, with the queue emptied).
   template <typename Relax>
-  void Drain(const std::vector<PointId>& initial, Relax relax);
+  bool Drain(const std::vector<PointId>& initial, Relax relax);
   void Enqueue(PointId p);
 
   Time horizon_;
@@ -115,6 +135,7 @@ class TemporalNetwork {
   size_t ring_head_ = 0;
   size_t ring_size_ = 0;
   std::vector<uint32_t> recorded_stamp_;
+  std::vector<int> settled_;  // PropagateBatch: times each point was dequeued
   uint32_t stamp_ = 1;
 
   // The change log (LogChanges).

@@ -83,6 +83,46 @@ TEST(ReschedulingManagerTest, AGhostOnTheMachineCallsForARepair) {
   }
 }
 
+// The kept precedences are reposted all at once; when the new facts contradict one,
+// they are reposted one by one and only that one is dropped, for ESTA to re-level.
+core::Model ThreeOnAMachine(bool b_started) {
+  core::Model model;
+  const ActivityId a = model.AddActivity("a", 3);
+  const ActivityId b = model.AddActivity("b", 4);
+  const ActivityId c = model.AddActivity("c", 2);
+  if (b_started) {
+    model.AddConstraint(kOrigin, StartOf(b), 0, 0);
+  } else {
+    model.AddPrecedence(kOrigin, StartOf(b), 2);  // b cannot go first: a, b, then c
+    model.AddPrecedence(kOrigin, StartOf(c), 8);
+  }
+  model.unary_resources.push_back({"m", {a, b, c}, {}, {}, {}});
+  model.horizon = 100;
+  return model;
+}
+
+TEST(ReschedulingManagerTest, AKeptPrecedenceTheFactsContradictIsDropped) {
+  ReschedulingManager manager(Small(RepairStrategy::kLocal), 3);
+  ASSERT_TRUE(manager.Plan(ThreeOnAMachine(false)).ok());
+  ASSERT_EQ(manager.schedule().start, (std::vector<core::Time>{0, 3, 8}));
+  // Now b has started at 0 after all: "a before b" cannot hold, "b before c" still does.
+  const std::vector<RepairOutcome> repairs = manager.Repair(ThreeOnAMachine(true), 0, "b started early");
+  ASSERT_EQ(repairs.size(), 1u);
+  EXPECT_TRUE(repairs[0].record.succeeded()) << repairs[0].record.failure();
+  const std::vector<core::Time>& start = manager.schedule().start;
+  EXPECT_EQ(start[1], 0);
+  EXPECT_GE(start[0], 4) << "a after b on m";
+  EXPECT_GE(start[2], 4) << "c still after b";
+  bool a_before_b = false;
+  bool b_before_c = false;
+  for (const core::Precedence& p : manager.kept()) {
+    a_before_b = a_before_b || (p.from == EndOf(0) && p.to == StartOf(1));
+    b_before_c = b_before_c || (p.from == EndOf(1) && p.to == StartOf(2));
+  }
+  EXPECT_FALSE(a_before_b);
+  EXPECT_TRUE(b_before_c) << "the kept precedence the facts leave standing stays";
+}
+
 TEST(ReschedulingManagerTest, ATemporalInconsistencyIsAnError) {
   ReschedulingManager manager(Small(RepairStrategy::kLocal), 2);
   ASSERT_TRUE(manager.Plan(TwoOnAMachine()).ok());

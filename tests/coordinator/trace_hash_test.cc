@@ -41,10 +41,10 @@ TEST(TraceHash, LabSingleWithItsEventsFile) {
   core::StatusOr<proto::EventScript> script =
       proto::LoadEventScriptFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto");
   ASSERT_TRUE(script.ok()) << script.status().message();
-  EXPECT_EQ(HashOf(Load("lab-single"), &*script), "a13b64b184a430fe");
+  EXPECT_EQ(HashOf(Load("lab-single"), &*script), "3a1b90e2cf9a553a");
 }
 
-TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "5262b724722b1947"); }
+TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "a2ba7963ac9ee68c"); }
 
 TEST(TraceHash, LunarOxygenFleet) { EXPECT_EQ(HashOf(Load("lunar-oxygen-fleet")), "da1ad3dc24271486"); }
 
@@ -56,7 +56,7 @@ TEST(TraceHash, SameOnAThreadPoolOfAnySize) {
       proto::LoadEventScriptFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto");
   ASSERT_TRUE(script.ok()) << script.status().message();
   for (int threads : {1, 2, 4}) {
-    EXPECT_EQ(HashOf(Load("lab-single"), &*script, threads), "a13b64b184a430fe") << threads << " threads";
+    EXPECT_EQ(HashOf(Load("lab-single"), &*script, threads), "3a1b90e2cf9a553a") << threads << " threads";
     EXPECT_EQ(HashOf(ThreeRovers(), nullptr, threads), "920d841e2b51b327") << threads << " threads";
   }
 }

@@ -148,6 +148,38 @@ class CheckedNetwork {
     CheckAll(*expected);
   }
 
+  // Posts `batch` at once; all or nothing. The twin posts them one by one and must
+  // give the same ids and bounds.
+  void PostAll(const std::vector<Distance>& batch) {
+    SCOPED_TRACE("PostAll " + std::to_string(batch.size()) + " distances");
+    std::vector<Distance> candidate = LiveConstraints();
+    candidate.insert(candidate.end(), batch.begin(), batch.end());
+    const std::optional<Bounds> expected = Reference(candidate);
+    const Bounds before = BoundsOf(network_);
+    const int edges_before = network_.num_edges();
+    std::vector<TemporalNetwork::Distance> distances;
+    for (const Distance& d : batch) distances.push_back({d.from, d.to, d.distance});
+    std::vector<EdgeId> edges = {kNoEdge};
+    const bool ok = network_.PostAll(distances, edges);
+    if (!expected.has_value()) {
+      ++num_rejected_;
+      EXPECT_FALSE(ok) << "the reference finds a negative cycle";
+      EXPECT_TRUE(edges.empty());
+      EXPECT_TRUE(BoundsEqual(network_, before));
+      EXPECT_EQ(network_.num_edges(), edges_before);
+      return;
+    }
+    ++num_accepted_;
+    ASSERT_TRUE(ok) << "the reference finds the network consistent";
+    ASSERT_EQ(edges.size(), batch.size());
+    for (size_t i = 0; i < batch.size(); ++i) {
+      EXPECT_EQ(live_.count(edges[i]), 0u) << "edge id " << edges[i] << " is already live";
+      live_[edges[i]] = batch[i];
+      EXPECT_EQ(twin_.Post(batch[i].from, batch[i].to, batch[i].distance), edges[i]);
+    }
+    CheckAll(*expected);
+  }
+
   // Posts lo <= t(to) - t(from) <= hi; all or nothing.
   void PostInterval(PointId from, PointId to, Time lo, Time hi) {
     SCOPED_TRACE(Describe("PostInterval", from, to, lo) + " hi " + std::to_string(hi));
@@ -370,6 +402,32 @@ TEST(TemporalNetworkTest, NegativeCycleAwayFromTheOrigin) {
   EXPECT_EQ(net.ub(b), 1000);
 }
 
+TEST(TemporalNetworkTest, PostAllFindsANegativeCycleAwayFromTheOrigin) {
+  TemporalNetwork net(1000);
+  const PointId a = net.AddPoint();
+  const PointId b = net.AddPoint();
+  const PointId c = net.AddPoint();
+  std::vector<EdgeId> edges;
+  // a -> b -> c -> a: 5 - 3 - 3 = -1, no edge through the origin.
+  const TemporalNetwork::Distance cycle[] = {{a, b, 5}, {b, c, -3}, {c, a, -3}};
+  EXPECT_FALSE(net.PostAll(cycle, edges));
+  EXPECT_TRUE(edges.empty());
+  EXPECT_EQ(net.num_edges(), 0);
+  for (PointId p : {a, b, c}) {
+    EXPECT_EQ(net.lb(p), 0);
+    EXPECT_EQ(net.ub(p), 1000);
+  }
+  // Length 0 is consistent: the ids and bounds of three posts in a row.
+  const TemporalNetwork::Distance rigid[] = {{a, b, 5}, {b, c, -3}, {c, a, -2}};
+  ASSERT_TRUE(net.PostAll(rigid, edges));
+  EXPECT_EQ(edges, (std::vector<EdgeId>{0, 1, 2}));
+  EXPECT_EQ(net.lb(b), 5);
+  EXPECT_EQ(net.lb(c), 2);
+  EXPECT_EQ(net.ub(a), 995);
+  EXPECT_EQ(net.ub(c), 997);
+  EXPECT_EQ(net.ub(b), 1000);
+}
+
 TEST(TemporalNetworkTest, HorizonBoundsEveryPoint) {
   TemporalNetwork net(100);
   const PointId a = net.AddPoint();
@@ -564,6 +622,42 @@ TEST(TemporalNetworkPropertyTest, DenseSmallNetworksMatchReference) {
   // The generator must exercise both outcomes in quantity.
   EXPECT_GT(rejected, 500);
   EXPECT_GT(accepted, 1000);
+}
+
+// PostAll of 1-8 distances at once, between single posts, horizons and retractions.
+TEST(TemporalNetworkPropertyTest, PostAllMatchesReferenceAndOneByOne) {
+  int rejected = 0;
+  int accepted = 0;
+  for (uint64_t seed = 200; seed < 260; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    std::mt19937_64 rng(seed);
+    const int num_points = static_cast<int>(DrawInt(rng, 3, 12));
+    const Time horizon = DrawInt(rng, 0, 80);
+    CheckedNetwork checked(num_points, horizon);
+    for (int op = 0; op < 60; ++op) {
+      const int kind = static_cast<int>(DrawInt(rng, 0, 99));
+      if (kind < 3) {
+        checked.TightenHorizon(DrawInt(rng, 0, horizon + 5));
+      } else if (kind < 70) {
+        std::vector<Distance> batch(static_cast<size_t>(DrawInt(rng, 1, 8)));
+        for (Distance& d : batch) {
+          const auto [from, to] = DrawPair(rng, num_points);
+          d = {from, to, DrawInt(rng, -horizon / 3 - 3, horizon + 5)};
+        }
+        checked.PostAll(batch);
+      } else if (kind < 85) {
+        const auto [from, to] = DrawPair(rng, num_points);
+        checked.Post(from, to, DrawInt(rng, -horizon / 2 - 5, horizon + 5));
+      } else {
+        checked.RetractSome(rng, 30);
+      }
+      if (HasFailure()) return;
+    }
+    rejected += checked.num_rejected();
+    accepted += checked.num_accepted();
+  }
+  EXPECT_GT(rejected, 300);
+  EXPECT_GT(accepted, 600);
 }
 
 // Networks with a hidden feasible schedule: every constraint admits it, so every
