@@ -118,6 +118,7 @@ struct Scratch {
   std::vector<std::vector<int>> sorted;
   std::vector<std::vector<int>> sorted_end;  // cumulative uses by earliest end
   std::vector<std::vector<int>> latest_first;  // cumulative uses by latest start
+  std::vector<std::vector<int>> reservoir_events;  // per reservoir, its events by time
   std::vector<Time> key_start;
   std::vector<Time> key_end;
   std::vector<int> active;
@@ -760,14 +761,17 @@ void CollectReservoir(const PartialOrderSchedule& pos, const Reservoir& r, int i
     PointId point;
   };
   std::vector<Event> events;
+  events.reserve(r.consumptions.size() + 1 +
+                 (r.transition_resource >= 0
+                      ? model.unary_resources[static_cast<size_t>(r.transition_resource)].activities.size()
+                      : 0));
   for (const ReservoirConsumption& c : r.consumptions) events.push_back({pos.lb(c.at), c.amount, c.at});
   if (r.transition_resource >= 0) {
     const UnaryResource& u = model.unary_resources[static_cast<size_t>(r.transition_resource)];
-    auto& seq = scratch.order;
-    seq.resize(u.activities.size());
-    for (size_t i = 0; i < seq.size(); ++i) seq[i] = static_cast<int>(i);
-    std::sort(seq.begin(), seq.end(), [&](int a, int b) {
-      const ActivityId x = u.activities[a], y = u.activities[b];
+    // The visit order, from the one of the last call (SortFromLast): one step moves few.
+    std::vector<int>& seq = SortedOf(scratch, index);
+    SortFromLast(seq, u.activities.size(), [&](int a, int b) {
+      const ActivityId x = u.activities[static_cast<size_t>(a)], y = u.activities[static_cast<size_t>(b)];
       return std::make_tuple(pos.lb(StartOf(x)), pos.lb(EndOf(x)), x) <
              std::make_tuple(pos.lb(StartOf(y)), pos.lb(EndOf(y)), y);
     });
@@ -780,14 +784,21 @@ void CollectReservoir(const PartialOrderSchedule& pos, const Reservoir& r, int i
       events.push_back({pos.lb(EndOf(x)), r.transition_energy[cls(seq[k])][cls(seq[k + 1])], EndOf(x)});
     }
   }
-  std::stable_sort(events.begin(), events.end(),
-                   [](const Event& a, const Event& b) { return a.time < b.time; });
+  // By time, ties in the order made (a stable sort), from the order of the last call.
+  const size_t slot = static_cast<size_t>(index) - model.unary_resources.size() - model.cumulative_resources.size();
+  if (scratch.reservoir_events.size() <= slot) scratch.reservoir_events.resize(slot + 1);
+  std::vector<int>& by_time = scratch.reservoir_events[slot];
+  SortFromLast(by_time, events.size(), [&](int a, int b) {
+    const Time ta = events[static_cast<size_t>(a)].time, tb = events[static_cast<size_t>(b)].time;
+    return ta != tb ? ta < tb : a < b;
+  });
   int64_t level = r.initial;
   Time now = 0;
   PointId base_point = kOrigin;
   int64_t base_level = r.initial;
   int64_t since_base = 0;
-  for (const Event& e : events) {
+  for (int i : by_time) {
+    const Event& e = events[static_cast<size_t>(i)];
     const Time dt = e.time - now;
     if (r.production_per_unit > 0 && dt > 0 && level + r.production_per_unit * dt >= r.ceiling) {
       level = r.ceiling;
