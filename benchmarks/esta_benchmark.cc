@@ -47,13 +47,9 @@ double CpuSecondsSince(std::clock_t start) {
   return static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
 }
 
-void BM_EstaPass(benchmark::State& state, const std::string& instance) {
-  const StatusOr<Model> model = LoadJobShop(instance);
-  if (!model.ok()) {
-    state.SkipWithError(model.status().message().c_str());
-    return;
-  }
-  StatusOr<PartialOrderSchedule> empty = PartialOrderSchedule::Make(*model);
+// One ESTA pass from the empty schedule of `model` per iteration, with its counters.
+void RunPasses(benchmark::State& state, const Model& model) {
+  StatusOr<PartialOrderSchedule> empty = PartialOrderSchedule::Make(model);
   if (!empty.ok()) {
     state.SkipWithError(empty.status().message().c_str());
     return;
@@ -75,7 +71,16 @@ void BM_EstaPass(benchmark::State& state, const std::string& instance) {
   }
   state.counters["precedences"] = static_cast<double>(steps);
   state.counters["makespan"] = static_cast<double>(makespan);
-  state.counters["operations"] = static_cast<double>(model->activities.size());
+  state.counters["operations"] = static_cast<double>(model.activities.size());
+}
+
+void BM_EstaPass(benchmark::State& state, const std::string& instance) {
+  const StatusOr<Model> model = LoadJobShop(instance);
+  if (!model.ok()) {
+    state.SkipWithError(model.status().message().c_str());
+    return;
+  }
+  RunPasses(state, *model);
 }
 
 // A J x M job shop: each job visits every machine once, in a random order.
@@ -100,30 +105,7 @@ Model MakeGeneratedShop(int jobs, int machines) {
 }
 
 void BM_GeneratedShopPass(benchmark::State& state) {
-  const Model model = MakeGeneratedShop(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  StatusOr<PartialOrderSchedule> empty = PartialOrderSchedule::Make(model);
-  if (!empty.ok()) {
-    state.SkipWithError(empty.status().message().c_str());
-    return;
-  }
-  int64_t steps = 0;
-  Time makespan = 0;
-  for (auto _ : state) {
-    state.PauseTiming();
-    PartialOrderSchedule pos = *empty;
-    state.ResumeTiming();
-    const EstaResult result = RunEsta(pos, EstaOptions(), nullptr);
-    if (!result.solved) {
-      state.SkipWithError(result.dead_end.c_str());
-      return;
-    }
-    steps = result.steps;
-    makespan = pos.CalcMakespan();
-    benchmark::DoNotOptimize(makespan);
-  }
-  state.counters["precedences"] = static_cast<double>(steps);
-  state.counters["makespan"] = static_cast<double>(makespan);
-  state.counters["operations"] = static_cast<double>(model.activities.size());
+  RunPasses(state, MakeGeneratedShop(static_cast<int>(state.range(0)), static_cast<int>(state.range(1))));
 }
 
 void BM_IflatIterations(benchmark::State& state, const std::string& instance) {
