@@ -126,6 +126,7 @@ struct Scratch {
   std::vector<int> merged;
   std::vector<int> last_position;
   std::vector<uint8_t> gap;
+  std::vector<uint8_t> may_cross;  // per cumulative resource (CumulativeDeadEnd)
   std::set<std::vector<int>> seen_mcs;
   std::vector<int> mcs;
 };
@@ -479,8 +480,8 @@ class UnaryConflicts {
     const auto tail = std::upper_bound(log_.begin(), log_.end(), since,
                                        [](uint64_t t, const std::pair<uint64_t, int>& e) { return t < e.first; });
     if (log_.end() - tail > 32) return false;
-    for (size_t k = log_.size(); k > 0 && log_[k - 1].first > since; --k) {
-      const size_t j = static_cast<size_t>(log_[k - 1].second);
+    for (auto it = tail; it != log_.end(); ++it) {
+      const size_t j = static_cast<size_t>(it->second);
       const size_t q = static_cast<size_t>(position_[j]);
       if (q <= p || row_[q].bounds.start >= reach) continue;
       const Time rank = PairRank(p, q);
@@ -504,29 +505,15 @@ class UnaryConflicts {
     const size_t i = static_cast<size_t>(order_[p]);
     if (dirty_[i] == kRankMoved && RankMoved(p)) return true;
     ranked_at_[i] = stamp_;
-    const Bounds x = now_[i];
     const Time reach = Reach(i);
-    const size_t class_i = row_[p].setup_class;
     partner_[i] = -1;
     for (size_t q = p + 1; q < row_.size(); ++q) {
-      const Bounds& y = row_[q].bounds;
-      if (y.start >= reach) break;
+      if (row_[q].bounds.start >= reach) break;
       if (out.PastDeadline(pairs_)) return false;
-      const size_t j = static_cast<size_t>(order_[q]);
-      Time setup_xy = 0;
-      Time setup_yx = 0;
-      if (classes_ > 0) {
-        const size_t class_j = row_[q].setup_class;
-        setup_xy = setup_[class_i * classes_ + class_j];
-        setup_yx = setup_[class_j * classes_ + class_i];
-      }
-      if (x.end + setup_xy <= y.start || y.end + setup_yx <= x.start) continue;
-      const Time ij = y.latest_start - x.end - setup_xy;
-      const Time ji = x.latest_start - y.end - setup_yx;
-      // UrgencyOf for a unary resource: forced first, then the largest slack.
-      const Time rank = (ij >= 0) + (ji >= 0) == 1 ? kForced : std::max(ij, ji);
+      const Time rank = PairRank(p, q);
+      if (rank == kNoPair) continue;
       if (partner_[i] < 0 || rank < rank_[i]) {
-        partner_[i] = static_cast<int>(j);
+        partner_[i] = order_[q];
         rank_[i] = rank;
         if (rank == kForced) break;  // no later pair ranks below it
       }
@@ -873,6 +860,21 @@ bool CumulativeDeadEnd(const PartialOrderSchedule& pos, McsSampling sampling, Sc
   probe.least_rank = 0;
   probe.Clear();
   urgent.resize(model.cumulative_resources.size());
+  if (scratch.may_cross.empty()) {
+    // A pair or a triangle over the capacity needs three largest amounts over it; the
+    // amounts do not change within a pass.
+    for (const CumulativeResource& r : model.cumulative_resources) {
+      int64_t largest[3] = {0, 0, 0};
+      for (const ResourceUse& use : r.uses) {
+        if (use.amount > largest[2]) {
+          largest[2] = use.amount;
+          if (largest[2] > largest[1]) std::swap(largest[1], largest[2]);
+          if (largest[1] > largest[0]) std::swap(largest[0], largest[1]);
+        }
+      }
+      scratch.may_cross.push_back(largest[0] + largest[1] + largest[2] > r.capacity);
+    }
+  }
   for (size_t r = 0; r < model.cumulative_resources.size() && !probe.settled(); ++r) {
     CollectCumulative(pos, model.cumulative_resources[r], CumulativeIndex(model, r), sampling,
                       scratch, probe, &urgent[r]);
@@ -890,16 +892,7 @@ bool CumulativeDeadEnd(const PartialOrderSchedule& pos, McsSampling sampling, Sc
   for (size_t ri = 0; ri < model.cumulative_resources.size(); ++ri) {
     const CumulativeResource& r = model.cumulative_resources[ri];
     const size_t n = r.uses.size();
-    // A pair or a triangle over the capacity needs three largest amounts over it.
-    int64_t largest[3] = {0, 0, 0};
-    for (const ResourceUse& use : r.uses) {
-      if (use.amount > largest[2]) {
-        largest[2] = use.amount;
-        if (largest[2] > largest[1]) std::swap(largest[1], largest[2]);
-        if (largest[1] > largest[0]) std::swap(largest[0], largest[1]);
-      }
-    }
-    if (largest[0] + largest[1] + largest[2] <= r.capacity) continue;
+    if (!scratch.may_cross[ri]) continue;
     std::vector<int>& latest_first = scratch.latest_first[ri];
     auto must_overlap = [&](size_t a, size_t b) {
       const ResourceUse& x = r.uses[a];
