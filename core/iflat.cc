@@ -99,6 +99,134 @@ std::vector<int> DrawRelaxation(const PartialOrderSchedule& pos, const RechargeW
   return retract;
 }
 
+// The arms of a robot model (IflatOptions::arm_move_probability): each unary resource
+// whose transitions a reservoir pays for, with that reservoir.
+// `before` lists the pairs (i, j) of its activities (indices into the unary resource)
+// that the model's own constraints order i before j (a job's loads and unloads), found
+// through the activities between them (its processes): a move that breaks one is never
+// posted.
+struct Arm {
+  const UnaryResource* unary = nullptr;
+  const Reservoir* battery = nullptr;
+  std::vector<std::pair<size_t, size_t>> before;
+};
+
+std::vector<Arm> FindArms(const Model& model) {
+  std::vector<Arm> arms;
+  // Activity a precedes b by the model's own minimum lags.
+  std::vector<std::vector<ActivityId>> next(model.activities.size());
+  for (const TemporalConstraint& c : model.constraints) {
+    if (c.from == kOrigin || c.to == kOrigin || c.lo < 0 || c.lo <= -kNoBound) continue;
+    if (ActivityOf(c.from) != ActivityOf(c.to)) next[static_cast<size_t>(ActivityOf(c.from))].push_back(ActivityOf(c.to));
+  }
+  std::vector<int> index_of(model.activities.size(), -1);
+  std::vector<uint8_t> seen(model.activities.size(), 0);
+  std::vector<ActivityId> stack, visited;
+  for (const Reservoir& r : model.reservoirs) {
+    if (r.transition_resource < 0) continue;
+    const UnaryResource& u = model.unary_resources[static_cast<size_t>(r.transition_resource)];
+    if (!u.has_setups() || u.activities.size() < 2) continue;
+    Arm arm{&u, &r, {}};
+    for (size_t i = 0; i < u.activities.size(); ++i) index_of[static_cast<size_t>(u.activities[i])] = static_cast<int>(i);
+    for (size_t i = 0; i < u.activities.size(); ++i) {
+      // Forward from activity i through non-arm activities to the first arm ones.
+      stack.assign(next[static_cast<size_t>(u.activities[i])].begin(), next[static_cast<size_t>(u.activities[i])].end());
+      while (!stack.empty()) {
+        const ActivityId a = stack.back();
+        stack.pop_back();
+        if (seen[static_cast<size_t>(a)]) continue;
+        seen[static_cast<size_t>(a)] = 1;
+        visited.push_back(a);
+        if (index_of[static_cast<size_t>(a)] >= 0) {
+          arm.before.push_back({i, static_cast<size_t>(index_of[static_cast<size_t>(a)])});
+        } else {
+          stack.insert(stack.end(), next[static_cast<size_t>(a)].begin(), next[static_cast<size_t>(a)].end());
+        }
+      }
+      for (ActivityId a : visited) seen[static_cast<size_t>(a)] = 0;
+      visited.clear();
+    }
+    for (ActivityId a : u.activities) index_of[static_cast<size_t>(a)] = -1;
+    arms.push_back(std::move(arm));
+  }
+  return arms;
+}
+
+// An arm's activities (indices into its unary resource) in the order of `schedule`.
+std::vector<size_t> CalcArmOrder(const Arm& arm, const Schedule& schedule) {
+  const std::vector<ActivityId>& activities = arm.unary->activities;
+  std::vector<size_t> order(activities.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return std::make_pair(schedule.start[static_cast<size_t>(activities[a])], a) <
+           std::make_pair(schedule.start[static_cast<size_t>(activities[b])], b);
+  });
+  return order;
+}
+
+// The transport energy an arm spends visiting its activities in `order`.
+int64_t CalcTransportEnergy(const Arm& arm, const std::vector<size_t>& order) {
+  auto cls = [&](size_t i) { return static_cast<size_t>(arm.unary->setup_class[i]); };
+  int64_t energy = arm.battery->initial_transition.empty() ? 0 : arm.battery->initial_transition[cls(order[0])];
+  for (size_t k = 0; k + 1 < order.size(); ++k) energy += arm.battery->transition_energy[cls(order[k])][cls(order[k + 1])];
+  return energy;
+}
+
+// Appends to `chain` the precedences that order an arm as `order`: each activity, then
+// the next after the setup.
+void AppendArmChain(const Arm& arm, const std::vector<size_t>& order, std::vector<Precedence>& chain) {
+  const UnaryResource& u = *arm.unary;
+  for (size_t k = 0; k + 1 < order.size(); ++k) {
+    const size_t i = order[k], j = order[k + 1];
+    chain.push_back({EndOf(u.activities[i]), StartOf(u.activities[j]),
+                     u.setup_matrix[static_cast<size_t>(u.setup_class[i])][static_cast<size_t>(u.setup_class[j])]});
+  }
+}
+
+// One arm move (IflatOptions::arm_move_probability) from the arm orders of `schedule`
+// into `pos`, which holds no solver precedence: a segment of one arm's order moves, and
+// every arm's order is posted. With `energy_bound`, only moves that keep the moved
+// arm's transport energy at most what it was. False when none of the draws posts.
+bool PostArmMove(const std::vector<Arm>& arms, const Schedule& schedule, bool energy_bound,
+                 PartialOrderSchedule& pos, Prng& prng) {
+  const size_t moved = static_cast<size_t>(prng.UniformInt(0, static_cast<int64_t>(arms.size()) - 1));
+  const Arm& arm = arms[moved];
+  const std::vector<size_t> from_order = CalcArmOrder(arm, schedule);
+  const int64_t energy = CalcTransportEnergy(arm, from_order);
+  const int64_t n = static_cast<int64_t>(from_order.size());
+  std::vector<Precedence> others;
+  for (size_t a = 0; a < arms.size(); ++a) {
+    if (a != moved) AppendArmChain(arms[a], CalcArmOrder(arms[a], schedule), others);
+  }
+  std::vector<size_t> position(from_order.size());
+  std::vector<Precedence> chain;
+  auto chain_of = [&](const std::vector<size_t>& order) -> const std::vector<Precedence>& {
+    chain = others;
+    AppendArmChain(arm, order, chain);
+    return chain;
+  };
+  for (int draw = 0; draw < 50; ++draw) {
+    // Or-opt: `length` activities from `from` go to position `to` of the rest.
+    const int64_t length = prng.UniformInt(1, std::min<int64_t>(4, n - 1));
+    const int64_t from = prng.UniformInt(0, n - length);
+    int64_t to = prng.UniformInt(0, n - length - 1);
+    if (to >= from) ++to;
+    std::vector<size_t> order = from_order;
+    const std::vector<size_t> segment(order.begin() + from, order.begin() + from + length);
+    order.erase(order.begin() + from, order.begin() + from + length);
+    order.insert(order.begin() + to, segment.begin(), segment.end());
+    if (energy_bound && CalcTransportEnergy(arm, order) > energy) continue;
+    for (size_t k = 0; k < order.size(); ++k) position[order[k]] = k;
+    if (std::any_of(arm.before.begin(), arm.before.end(),
+                    [&](const std::pair<size_t, size_t>& b) { return position[b.first] > position[b.second]; })) {
+      continue;
+    }
+    // PostAll changes nothing when the orders cannot be met (e.g. within the horizon).
+    if (pos.PostAll(chain_of(order))) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 // Tails are longest paths of minimum lags from each point to the end of the schedule
@@ -213,6 +341,16 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
   const RechargeWaits waits(model);
   EstaOptions restart_esta = esta;
   restart_esta.randomization = std::max(restart_esta.randomization, options.restart_randomization);
+  const std::vector<Arm> arms =
+      options.arm_move_probability > 0.0 || options.energy_bound_arm_move_probability > 0.0 ? FindArms(model)
+                                                                                             : std::vector<Arm>();
+  // Whether the current schedule waits for charge on its critical path.
+  auto energy_bound = [&] {
+    for (int i : current.CriticalPosted(prng)) {
+      if (waits.IsWait(current.posted(i))) return true;
+    }
+    return false;
+  };
   int64_t fails = 0;
   while (fails < options.max_fail && result.iterations < options.max_iterations &&
          result.schedule.makespan > result.lower_bound) {
@@ -226,6 +364,14 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
       current = empty;
       ROVERLOOP_CHECK(current.TightenHorizon(deadline(result.schedule.makespan)));
       pass = RunEsta(current, restart_esta, &prng);
+    } else if (const bool bound = !arms.empty() && energy_bound();
+               !arms.empty() && prng.Bernoulli(bound ? options.energy_bound_arm_move_probability
+                                                     : options.arm_move_probability)) {
+      // An arm move (IflatOptions::arm_move_probability), from the current schedule.
+      const Schedule from = current.EarliestSchedule();
+      current = empty;
+      ROVERLOOP_CHECK(current.TightenHorizon(deadline(result.schedule.makespan)));
+      pass = PostArmMove(arms, from, bound, current, prng) ? RunEsta(current, esta, &prng) : EstaResult{};
     } else {
       // Critical-path relaxations; when they draw nothing, a wide one (IflatOptions).
       size_t retracted = 0;

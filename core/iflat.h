@@ -36,6 +36,21 @@ struct IflatOptions {
   /// row (SolverOptions turns restarts on for robot models).
   int64_t restart_after = 0;
   double restart_randomization = 1.0;
+  /// On models whose reservoirs pay for the transitions of unary resources (the
+  /// robot's battery and arm, CompileRobotProblem), the probability that an iteration
+  /// is an arm move instead of a relaxation (0: never): in the current schedule's order
+  /// of one arm, a segment of one to four consecutive activities moves elsewhere, every
+  /// arm's order is posted as a chain from no solver precedence, and ESTA levels the
+  /// rest (facilities, capacity, battery). For a given arm order, ESTA's recharge waits
+  /// are exact (with the exact optimum's arm and facility orders posted, one pass
+  /// reaches the optimum on all 150 tiny instances of tests/core/robot_exact_test.cc);
+  /// what the battery costs is decided by the order, and relaxations re-flatten into
+  /// the orders ESTA ranked by slack alone, blind to the battery it levels last.
+  double arm_move_probability = 0.0;
+  /// The same when the current schedule is bound by energy (a recharge wait on its
+  /// critical path). Then a move is drawn only among those that do not raise the arm's
+  /// transport energy (up to 50 draws; none: the iteration fails).
+  double energy_bound_arm_move_probability = 0.0;
   /// Stop after this many iterations in a row without a better makespan.
   int64_t max_fail = 5000;
   /// Deterministic work limit: at most this many iterations in all.

@@ -15,6 +15,11 @@ SolveResult Solve(const Model& model, const SolverOptions& options) {
   const bool robot = std::any_of(model.reservoirs.begin(), model.reservoirs.end(),
                                  [](const Reservoir& r) { return r.transition_resource >= 0; });
   if (robot && iflat.restart_after == 0) iflat.restart_after = options.robot_restart_after;
+  if (robot && options.robot_restart_after > 0 && iflat.arm_move_probability == 0.0 &&
+      iflat.energy_bound_arm_move_probability == 0.0) {
+    iflat.arm_move_probability = options.robot_arm_move_probability;
+    iflat.energy_bound_arm_move_probability = options.robot_energy_bound_arm_move_probability;
+  }
   iflat.time_limit_s = options.time_limit_s * (local_search ? options.iflat_share : 1.0);
   // The first schedule may use the whole limit: without it there is nothing to improve.
   iflat.first_solution_time_limit_s = options.time_limit_s;

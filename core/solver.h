@@ -27,6 +27,13 @@ struct SolverOptions {
   /// 4.09% (worst 10.0%, 36.7%, 28.4%) without restarts to 0.38%, 0.34% and 0.64% (worst
   /// 10.0%, 5.2%, 11.4%).
   int64_t robot_restart_after = 20;
+  /// On robot models with restarts (robot_restart_after > 0), IflatOptions'
+  /// arm_move_probability and energy_bound_arm_move_probability when iflat leaves both
+  /// at 0. On the same three families (max_fail 300), over solver seeds 7, 1, 2 and 3,
+  /// the mean gaps go from 0.32-1.41% to 0.00-0.24% and the worst from 26.9% (six of
+  /// the twelve family runs above 10%) to 6.7%; lab-single's plan from 9493 to 7888.
+  double robot_arm_move_probability = 0.3;
+  double robot_energy_bound_arm_move_probability = 0.5;
   /// Run the tabu search after IFLAT on sequencing models.
   bool local_search = true;
   /// The tabu search's deterministic limits.

@@ -162,12 +162,10 @@ TEST(RobotExact, TightBatteryIsNeverBetterThanAmple) {
 
 // Solve on the fifty instances of each family: every schedule valid and at or above
 // the exact optimum and the robot lower bound, the bound never above the optimum, and
-// the mean gap within issue 9's target (at most 2%) on each family. The worst gap is
-// held to `worst_allowed` %: the target's 10% on two families; on the third one
-// instance (tiny2028-23, tight battery, C=2) stays at 39 against 35 (11.4%). The gap
-// (mean and worst, by battery kind) and the bound's ratio to the optimum (by battery
-// kind and capacity) are printed for the issue's figures.
-void CheckSolveAgainstTheExactOptimum(uint64_t family_seed, double worst_allowed) {
+// the mean gap within issue 9's target (at most 2%) and no gap above its 10%, on each
+// family. The gap (mean and worst, by battery kind) and the bound's ratio to the
+// optimum (by battery kind and capacity) are printed for the issue's figures.
+void CheckSolveAgainstTheExactOptimum(uint64_t family_seed) {
   double sum[3] = {0, 0, 0}, worst[3] = {0, 0, 0};
   int count[3] = {0, 0, 0};
   double bound_sum[3][3] = {}, bound_all = 0;
@@ -210,7 +208,7 @@ void CheckSolveAgainstTheExactOptimum(uint64_t family_seed, double worst_allowed
   std::printf("family %llu: gap to the exact optimum, all 50: mean %.2f%%, worst %.2f%%\n",
               static_cast<unsigned long long>(family_seed), all_sum / 50, all_worst);
   EXPECT_LE(all_sum / 50, 2.0);
-  EXPECT_LE(all_worst, worst_allowed);
+  EXPECT_LE(all_worst, 10.0);
   for (int k = 0; k < 3; ++k) {
     for (int c = 0; c < 3; ++c) {
       std::printf("family %llu: robot lower bound / exact optimum, %s C=%d: mean %.3f (%d instances)\n",
@@ -222,9 +220,43 @@ void CheckSolveAgainstTheExactOptimum(uint64_t family_seed, double worst_allowed
               static_cast<unsigned long long>(family_seed), bound_all / 50);
 }
 
-TEST(RobotExact, SolveAgainstTheExactOptimumFamily2026) { CheckSolveAgainstTheExactOptimum(kFamilySeeds[0], 10.0); }
-TEST(RobotExact, SolveAgainstTheExactOptimumFamily2027) { CheckSolveAgainstTheExactOptimum(kFamilySeeds[1], 10.0); }
-TEST(RobotExact, SolveAgainstTheExactOptimumFamily2028) { CheckSolveAgainstTheExactOptimum(kFamilySeeds[2], 11.5); }
+TEST(RobotExact, SolveAgainstTheExactOptimumFamily2026) { CheckSolveAgainstTheExactOptimum(kFamilySeeds[0]); }
+TEST(RobotExact, SolveAgainstTheExactOptimumFamily2027) { CheckSolveAgainstTheExactOptimum(kFamilySeeds[1]); }
+TEST(RobotExact, SolveAgainstTheExactOptimumFamily2028) { CheckSolveAgainstTheExactOptimum(kFamilySeeds[2]); }
+
+// IFLAT alone (no restarts), with and without arm moves (IflatOptions::
+// arm_move_probability) on the 150 instances: relaxations re-flatten into orders ESTA
+// ranked by slack, blind to the battery, and on a third of them never reach the
+// optimum (101 of 150 at seed 7); arm moves, each scheduled by ESTA from a whole arm
+// order, reach it on 147. Every schedule is valid.
+TEST(RobotExact, ArmMovesReachTheOptimumWhereRelaxationsStall) {
+  int at_optimum[2] = {0, 0};
+  for (int family = 0; family < 3; ++family) {
+    for (int index = 0; index < 50; ++index) {
+      const TinyInstance tiny = MakeTinyInstance(kFamilySeeds[family], index);
+      SCOPED_TRACE(tiny.problem.name);
+      const RobotModel robot = Compile(tiny.problem);
+      const std::optional<Time> optimum = exact::ExhaustiveRobotSearch(tiny.problem).CalcOptimum();
+      ASSERT_TRUE(optimum.has_value());
+      for (int moves = 0; moves < 2; ++moves) {
+        IflatOptions options;
+        options.seed = 7;
+        options.max_fail = 300;
+        options.arm_move_probability = moves ? 0.3 : 0.0;
+        options.energy_bound_arm_move_probability = moves ? 0.5 : 0.0;
+        const SolveResult result = SolveIflat(robot.model, options);
+        ASSERT_TRUE(result.found) << result.message;
+        EXPECT_TRUE(ValidateSchedule(robot.model, result.schedule).valid);
+        EXPECT_GE(result.schedule.makespan, *optimum);
+        if (result.schedule.makespan == *optimum) ++at_optimum[moves];
+      }
+    }
+  }
+  std::printf("IFLAT without restarts, at the exact optimum: %d of 150 without arm moves, %d with\n",
+              at_optimum[0], at_optimum[1]);
+  EXPECT_GE(at_optimum[1], 140);
+  EXPECT_GT(at_optimum[1], at_optimum[0] + 20);
+}
 
 }  // namespace
 }  // namespace roverloop::core
