@@ -359,6 +359,7 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
       break;
     }
     ++result.iterations;
+    bool improving_only = false;  // an arm move while the battery does not bind
     if (options.restart_after > 0 && fails > 0 && fails % options.restart_after == 0) {
       // A restart (IflatOptions::restart_after): from no solver precedence, randomized.
       current = empty;
@@ -369,6 +370,7 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
                                                      : options.arm_move_probability)) {
       // An arm move (IflatOptions::arm_move_probability), from the current schedule.
       const Schedule from = current.EarliestSchedule();
+      improving_only = !bound;
       current = empty;
       ROVERLOOP_CHECK(current.TightenHorizon(deadline(result.schedule.makespan)));
       pass = PostArmMove(arms, from, bound, current, prng) ? RunEsta(current, esta, &prng) : EstaResult{};
@@ -408,6 +410,11 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
       fails = 0;
     } else {
       ++fails;
+      // Such an arm move is not taken when it makes the walk worse (IflatOptions).
+      if (improving_only && makespan > accepted.CalcMakespan()) {
+        current = accepted;
+        continue;
+      }
     }
     accepted = current;
   }

@@ -46,10 +46,14 @@ struct IflatOptions {
   /// reaches the optimum on all 150 tiny instances of tests/core/robot_exact_test.cc);
   /// what the battery costs is decided by the order, and relaxations re-flatten into
   /// the orders ESTA ranked by slack alone, blind to the battery it levels last.
+  /// Such a move is taken only when it does not make the walk's makespan worse (taking
+  /// worse ones took the loose C=3 scenarios of the generated family from 2.38 to 2.50
+  /// times the lower bound).
   double arm_move_probability = 0.0;
   /// The same when the current schedule is bound by energy (a recharge wait on its
   /// critical path). Then a move is drawn only among those that do not raise the arm's
-  /// transport energy (up to 50 draws; none: the iteration fails).
+  /// transport energy (up to 50 draws; none: the iteration fails), and the walk goes on
+  /// from it whatever its makespan, as from a relaxation.
   double energy_bound_arm_move_probability = 0.0;
   /// Stop after this many iterations in a row without a better makespan.
   int64_t max_fail = 5000;

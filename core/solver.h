@@ -30,8 +30,8 @@ struct SolverOptions {
   /// On robot models with restarts (robot_restart_after > 0), IflatOptions'
   /// arm_move_probability and energy_bound_arm_move_probability when iflat leaves both
   /// at 0. On the same three families (max_fail 300), over solver seeds 7, 1, 2 and 3,
-  /// the mean gaps go from 0.32-1.41% to 0.00-0.24% and the worst from 26.9% (six of
-  /// the twelve family runs above 10%) to 6.7%; lab-single's plan from 9493 to 7888.
+  /// the mean gaps go from 0.32-1.41% to 0.00-0.21% and the worst from 26.9% (six of
+  /// the twelve family runs above 10%) to 7.6%; lab-single's plan from 9493 to 8057.
   double robot_arm_move_probability = 0.3;
   double robot_energy_bound_arm_move_probability = 0.5;
   /// Run the tabu search after IFLAT on sequencing models.
