@@ -129,6 +129,7 @@ struct Scratch {
   std::vector<uint8_t> may_cross;  // per cumulative resource (CumulativeDeadEnd)
   std::set<std::vector<int>> seen_mcs;
   std::vector<int> mcs;
+  std::vector<Precedence> options;  // CollectCumulative: one set's options
 };
 
 // Resources are numbered in one space: unary ones, then cumulative ones, then reservoirs.
@@ -635,31 +636,61 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
   auto by_demand = [&](int a, int b) {
     return r.uses[a].amount != r.uses[b].amount ? r.uses[a].amount > r.uses[b].amount : a < b;
   };
-  auto emit = [&](std::vector<int>& mcs) {
-    // A repeated set ranks as its first copy and so is never kept over it: only a
-    // full list needs them removed.
-    if (!out.rank) {
-      std::vector<int> key = mcs;
-      std::sort(key.begin(), key.end());
-      if (!scratch.seen_mcs.insert(key).second) return;
-    }
-    const size_t first = out.options.size();
+  // The options of set `mcs`, every ordering of two members (a's end before b's start).
+  auto& options = scratch.options;
+  auto lay_options = [&](const std::vector<int>& mcs) {
+    options.clear();
     for (int a : mcs) {
       for (int b : mcs) {
+        if (a != b) options.push_back({r.uses[a].to, r.uses[b].from, 0});
+      }
+    }
+  };
+  // Ranked by RankUrgency or RankFeasible, a set's rank comes from its members' bounds
+  // (the slack of a before b is ub(b's start) - lb(a's end)), and its options are laid
+  // out only when it is kept.
+  const bool by_urgency = out.rank == RankUrgency;
+  const bool by_feasibility = out.rank == RankFeasible;
+  auto emit = [&](std::vector<int>& mcs) {
+    if (!by_urgency && !by_feasibility) {
+      // A repeated set ranks as its first copy and so is never kept over it: only a
+      // full list needs them removed.
+      if (!out.rank) {
+        std::vector<int> key = mcs;
+        std::sort(key.begin(), key.end());
+        if (!scratch.seen_mcs.insert(key).second) return;
+      }
+      lay_options(mcs);
+      out.options.insert(out.options.end(), options.begin(), options.end());
+      out.Close(index);
+      return;
+    }
+    Time best = std::numeric_limits<Time>::min();
+    int feasible = 0;
+    for (int b : mcs) {
+      const Time latest_b = pos.ub(r.uses[b].from);
+      for (int a : mcs) {
         if (a == b) continue;
-        out.options.push_back({r.uses[a].to, r.uses[b].from, 0});
+        const Time slack = latest_b - to[a];
+        if (slack >= 0) ++feasible;
+        best = std::max(best, slack);
       }
     }
-    if (urgent != nullptr) {
-      const Time rank = RankUrgency(*out.context, index, out.options.data() + first,
-                                    out.options.data() + out.options.size());
-      if (!urgent->any || rank < urgent->rank) {
-        urgent->any = true;
-        urgent->rank = rank;
-        urgent->options.assign(out.options.begin() + static_cast<std::ptrdiff_t>(first), out.options.end());
-      }
+    const Time urgency = UrgencyOf(*out.context, index, best, feasible);
+    const Time rank = by_urgency ? urgency : (feasible > 0 ? 1 : 0);
+    const bool keep = rank < out.best_rank;
+    const bool keep_urgent = urgent != nullptr && (!urgent->any || urgency < urgent->rank);
+    if (keep || keep_urgent) lay_options(mcs);
+    if (keep_urgent) {
+      urgent->any = true;
+      urgent->rank = urgency;
+      urgent->options = options;
     }
-    out.Close(index);
+    if (keep) {
+      out.AddRanked(index, rank, options.data(), options.data() + options.size());
+    } else {
+      ++out.count;
+    }
   };
   // The peak's members by decreasing demand, kept from peak to peak: the uses that
   // started since the last peak are sorted and merged in, those that ended dropped.

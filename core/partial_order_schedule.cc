@@ -129,10 +129,9 @@ std::vector<int> PartialOrderSchedule::CriticalPosted(Prng& prng) const {
   while (point != kOrigin && network_.lb(point) > 0 && !visited[point]) {
     visited[point] = 1;
     supports.clear();
-    for (EdgeId e : network_.out_edges(point)) {
-      const TemporalNetwork::Edge& edge = network_.edge(e);
-      if (!visited[edge.to] && network_.lb(edge.to) - edge.distance == network_.lb(point)) {
-        supports.push_back(e);
+    for (const TemporalNetwork::Arc& arc : network_.out_arcs(point)) {
+      if (!visited[arc.point] && network_.lb(arc.point) - arc.distance == network_.lb(point)) {
+        supports.push_back(arc.edge);
       }
     }
     if (supports.empty()) break;  // held up only by the origin (a release time)

@@ -85,20 +85,19 @@ bool TemporalNetwork::DrainUpper(PointId source) {
   for (size_t head = 0; head < queue_.size() && ok; ++head) {
     const PointId x = queue_[head];
     in_queue_[x] = 0;
-    for (EdgeId out : out_[x]) {
-      const Edge& next = edges_[out];
+    for (const Arc& next : out_[x]) {
       const Time candidate = ub_[x] + next.distance;
-      if (candidate >= ub_[next.to]) continue;
-      if (next.to == source || candidate < lb_[next.to]) {
+      if (candidate >= ub_[next.point]) continue;
+      if (next.point == source || candidate < lb_[next.point]) {
         ok = false;
         break;
       }
-      Record(next.to);
-      ub_[next.to] = candidate;
+      Record(next.point);
+      ub_[next.point] = candidate;
       ++work_;
-      if (!in_queue_[next.to]) {
-        in_queue_[next.to] = 1;
-        queue_.push_back(next.to);
+      if (!in_queue_[next.point]) {
+        in_queue_[next.point] = 1;
+        queue_.push_back(next.point);
       }
     }
   }
@@ -122,20 +121,19 @@ bool TemporalNetwork::PropagateLower(EdgeId e) {
   for (size_t head = 0; head < queue_.size() && ok; ++head) {
     const PointId x = queue_[head];
     in_queue_[x] = 0;
-    for (EdgeId in : in_[x]) {
-      const Edge& prev = edges_[in];
+    for (const Arc& prev : in_[x]) {
       const Time candidate = lb_[x] - prev.distance;
-      if (candidate <= lb_[prev.from]) continue;
-      if (prev.from == source || candidate > ub_[prev.from]) {
+      if (candidate <= lb_[prev.point]) continue;
+      if (prev.point == source || candidate > ub_[prev.point]) {
         ok = false;
         break;
       }
-      Record(prev.from);
-      lb_[prev.from] = candidate;
+      Record(prev.point);
+      lb_[prev.point] = candidate;
       ++work_;
-      if (!in_queue_[prev.from]) {
-        in_queue_[prev.from] = 1;
-        queue_.push_back(prev.from);
+      if (!in_queue_[prev.point]) {
+        in_queue_[prev.point] = 1;
+        queue_.push_back(prev.point);
       }
     }
   }
@@ -172,8 +170,8 @@ bool TemporalNetwork::TightenHorizon(Time horizon) {
   return true;
 }
 
-void TemporalNetwork::Unlink(std::vector<EdgeId>& list, EdgeId e) {
-  auto it = std::find(list.begin(), list.end(), e);
+void TemporalNetwork::Unlink(std::vector<Arc>& list, EdgeId e) {
+  auto it = std::find_if(list.begin(), list.end(), [e](const Arc& a) { return a.edge == e; });
   ROVERLOOP_CHECK(it != list.end());
   *it = list.back();
   list.pop_back();
@@ -191,8 +189,8 @@ EdgeId TemporalNetwork::AddEdge(PointId from, PointId to, Time distance) {
     edges_.emplace_back();
   }
   edges_[e] = {from, to, distance, true};
-  out_[from].push_back(e);
-  in_[to].push_back(e);
+  out_[from].push_back({to, e, distance});
+  in_[to].push_back({from, e, distance});
   ++num_live_edges_;
   return e;
 }
@@ -258,15 +256,14 @@ bool TemporalNetwork::PropagateBatch(std::span<const EdgeId> edges) {
             [&](PointId a, PointId b) { return ub_[a] != ub_[b] ? ub_[a] > ub_[b] : a < b; });
   bool ok = Drain(initial, [&](PointId x) {
     if (++settled_[x] > n) return false;
-    for (EdgeId out : out_[x]) {
-      const Edge& next = edges_[out];
+    for (const Arc& next : out_[x]) {
       const Time candidate = ub_[x] + next.distance;
-      if (candidate >= ub_[next.to]) continue;
-      if (candidate < lb_[next.to]) return false;
-      Record(next.to);
-      ub_[next.to] = candidate;
+      if (candidate >= ub_[next.point]) continue;
+      if (candidate < lb_[next.point]) return false;
+      Record(next.point);
+      ub_[next.point] = candidate;
       ++work_;
-      Enqueue(next.to);
+      Enqueue(next.point);
     }
     return true;
   });
@@ -285,15 +282,14 @@ bool TemporalNetwork::PropagateBatch(std::span<const EdgeId> edges) {
             [&](PointId a, PointId b) { return lb_[a] != lb_[b] ? lb_[a] < lb_[b] : a < b; });
   ok = Drain(initial, [&](PointId x) {
     if (++settled_[x] > n) return false;
-    for (EdgeId in : in_[x]) {
-      const Edge& prev = edges_[in];
+    for (const Arc& prev : in_[x]) {
       const Time candidate = lb_[x] - prev.distance;
-      if (candidate <= lb_[prev.from]) continue;
-      if (candidate > ub_[prev.from]) return false;
-      Record(prev.from);
-      lb_[prev.from] = candidate;
+      if (candidate <= lb_[prev.point]) continue;
+      if (candidate > ub_[prev.point]) return false;
+      Record(prev.point);
+      lb_[prev.point] = candidate;
       ++work_;
-      Enqueue(prev.from);
+      Enqueue(prev.point);
     }
     return true;
   });
@@ -352,12 +348,11 @@ void TemporalNetwork::RecomputeAll() {
   std::fill(ub_.begin(), ub_.end(), horizon_);
   ub_[kOrigin] = 0;
   Drain(order_, [&](PointId x) {
-    for (EdgeId out : out_[x]) {
-      const Edge& next = edges_[out];
-      if (ub_[x] + next.distance < ub_[next.to]) {
-        ub_[next.to] = ub_[x] + next.distance;
+    for (const Arc& next : out_[x]) {
+      if (ub_[x] + next.distance < ub_[next.point]) {
+        ub_[next.point] = ub_[x] + next.distance;
         ++work_;
-        Enqueue(next.to);
+        Enqueue(next.point);
       }
     }
     return true;
@@ -367,12 +362,11 @@ void TemporalNetwork::RecomputeAll() {
             [&](PointId a, PointId b) { return lb_[a] != lb_[b] ? lb_[a] < lb_[b] : a < b; });
   std::fill(lb_.begin(), lb_.end(), 0);
   Drain(order_, [&](PointId x) {
-    for (EdgeId in : in_[x]) {
-      const Edge& prev = edges_[in];
-      if (lb_[x] - prev.distance > lb_[prev.from]) {
-        lb_[prev.from] = lb_[x] - prev.distance;
+    for (const Arc& prev : in_[x]) {
+      if (lb_[x] - prev.distance > lb_[prev.point]) {
+        lb_[prev.point] = lb_[x] - prev.distance;
         ++work_;
-        Enqueue(prev.from);
+        Enqueue(prev.point);
       }
     }
     return true;

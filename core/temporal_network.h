@@ -85,9 +85,17 @@ class TemporalNetwork {
     bool live = false;
   };
   const Edge& edge(EdgeId e) const { return edges_[e]; }
-  /// Live edges leaving `p`; an edge p -> q with lb(p) == lb(q) - distance is what
-  /// holds p's earliest time up (its support, for critical paths).
-  const std::vector<EdgeId>& out_edges(PointId p) const { return out_[p]; }
+  /// A live edge as its end point's list holds it: the point at the other end, the
+  /// edge, its distance (inline, so that propagation reads the list in sequence).
+  struct Arc {
+    PointId point = kOrigin;
+    EdgeId edge = kNoEdge;
+    Time distance = 0;
+  };
+  /// Live edges leaving `p` (Arc::point is their end); an edge p -> q with lb(p) ==
+  /// lb(q) - distance is what holds p's earliest time up (its support, for critical
+  /// paths).
+  const std::vector<Arc>& out_arcs(PointId p) const { return out_[p]; }
 
  private:
   struct Change {
@@ -107,7 +115,7 @@ class TemporalNetwork {
   void RemoveEdge(EdgeId e);
   void Record(PointId p);
   void Rollback();
-  void Unlink(std::vector<EdgeId>& list, EdgeId e);
+  void Unlink(std::vector<Arc>& list, EdgeId e);
   void RecomputeAll();
   /// FIFO label correction over ring_, starting from `initial`; `relax(x)` calls
   /// Enqueue for every point whose bound it changes and returns false to stop (Drain
@@ -121,8 +129,8 @@ class TemporalNetwork {
   std::vector<Time> ub_;
   std::vector<Edge> edges_;
   std::vector<EdgeId> free_edges_;
-  std::vector<std::vector<EdgeId>> out_;  // edges leaving each point
-  std::vector<std::vector<EdgeId>> in_;   // edges entering each point
+  std::vector<std::vector<Arc>> out_;  // edges leaving each point (Arc::point: the end)
+  std::vector<std::vector<Arc>> in_;   // edges entering each point (Arc::point: the start)
   int num_live_edges_ = 0;
   int64_t work_ = 0;
 

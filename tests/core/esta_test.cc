@@ -477,38 +477,55 @@ std::vector<Precedence> RunFullScanEsta(PartialOrderSchedule& pos, bool* solved)
   }
 }
 
+// RunEsta and RunFullScanEsta on `model`: the same precedences in the same order, and
+// the same outcome. Adds the precedences posted to `steps`; true when it levelled.
+bool ExpectPassPostsWhatAFullScanChooses(const Model& model, uint64_t seed, int64_t& steps) {
+  StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(model);
+  if (!made.ok()) return false;
+  PartialOrderSchedule reference = *made;
+  PartialOrderSchedule pass = *made;
+  bool solved = false;
+  const std::vector<Precedence> expected = RunFullScanEsta(reference, &solved);
+  const EstaResult result = RunEsta(pass, EstaOptions(), nullptr);
+  EXPECT_EQ(result.solved, solved) << "seed " << seed << ": " << result.dead_end;
+  const std::vector<Precedence> got = pass.AllPosted();
+  EXPECT_EQ(got.size(), expected.size()) << "seed " << seed;
+  for (size_t k = 0; k < std::min(got.size(), expected.size()); ++k) {
+    EXPECT_EQ(got[k].from, expected[k].from) << "seed " << seed << ", precedence " << k;
+    EXPECT_EQ(got[k].to, expected[k].to) << "seed " << seed << ", precedence " << k;
+    EXPECT_EQ(got[k].lag, expected[k].lag) << "seed " << seed << ", precedence " << k;
+  }
+  steps += static_cast<int64_t>(got.size());
+  if (solved) {
+    EXPECT_TRUE(ValidateSchedule(model, pass.EarliestSchedule()).valid) << "seed " << seed;
+  }
+  return solved;
+}
+
 // The pass keeps each unary resource's conflicts from step to step instead of scanning
 // them all; it must post exactly what a full scan chooses, in the same order.
 TEST(EstaProperty, PassPostsWhatAFullScanChooses) {
   int dead_ends = 0;
   int64_t steps = 0;
   for (uint64_t seed = 1; seed <= 300; ++seed) {
-    const Model model = MakeRandomSetupShop(seed);
-    StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(model);
-    if (!made.ok()) continue;
-    PartialOrderSchedule reference = *made;
-    PartialOrderSchedule pass = *made;
-    bool solved = false;
-    const std::vector<Precedence> expected = RunFullScanEsta(reference, &solved);
-    const EstaResult result = RunEsta(pass, EstaOptions(), nullptr);
-    ASSERT_EQ(result.solved, solved) << "seed " << seed << ": " << result.dead_end;
-    const std::vector<Precedence> got = pass.AllPosted();
-    ASSERT_EQ(got.size(), expected.size()) << "seed " << seed;
-    for (size_t k = 0; k < got.size(); ++k) {
-      EXPECT_EQ(got[k].from, expected[k].from) << "seed " << seed << ", precedence " << k;
-      EXPECT_EQ(got[k].to, expected[k].to) << "seed " << seed << ", precedence " << k;
-      EXPECT_EQ(got[k].lag, expected[k].lag) << "seed " << seed << ", precedence " << k;
-    }
-    dead_ends += !solved;
-    steps += static_cast<int64_t>(got.size());
-    if (solved) {
-      EXPECT_TRUE(ValidateSchedule(model, pass.EarliestSchedule()).valid) << "seed " << seed;
-    }
+    dead_ends += !ExpectPassPostsWhatAFullScanChooses(MakeRandomSetupShop(seed), seed, steps);
   }
   // The family reaches both outcomes and takes real steps.
   EXPECT_GT(dead_ends, 0);
   EXPECT_LT(dead_ends, 300);
   EXPECT_GT(steps, 1000);
+}
+
+// The pass ranks each Minimal Critical Set from its members' bounds and lays out the
+// options of the ones it keeps only; the full scan ranks every listed set's options.
+TEST(EstaProperty, PassPostsWhatAFullScanChoosesOnProfiles) {
+  int64_t steps = 0;
+  int solved = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    solved += ExpectPassPostsWhatAFullScanChooses(MakeRandomProfile(seed), seed, steps);
+  }
+  EXPECT_GT(solved, 250);
+  EXPECT_GT(steps, 300);
 }
 
 // The step limit stops a pass and says so.
