@@ -524,8 +524,9 @@ TEST(EstaProperty, PassPostsWhatAFullScanChoosesOnProfiles) {
   for (uint64_t seed = 1; seed <= 300; ++seed) {
     solved += ExpectPassPostsWhatAFullScanChooses(MakeRandomProfile(seed), seed, steps);
   }
-  EXPECT_GT(solved, 250);
-  EXPECT_GT(steps, 300);
+  // Without maximal lags every profile levels; the family takes real steps (2295).
+  EXPECT_EQ(solved, 300);
+  EXPECT_GT(steps, 2000);
 }
 
 // The step limit stops a pass and says so.
