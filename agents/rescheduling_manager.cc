@@ -6,6 +6,7 @@
 #include "agents/schedule_chaining.h"
 #include "core/esta.h"
 #include "core/random.h"
+#include "core/reservoir.h"
 #include "core/solver.h"
 #include "core/validator.h"
 
@@ -20,6 +21,16 @@ std::vector<Time> DurationsOf(const core::Model& model) {
   out.reserve(model.activities.size());
   for (const core::Activity& a : model.activities) out.push_back(a.duration);
   return out;
+}
+
+// What a local repair keeps of a fixed-time schedule: the resource chains, and the
+// recharge waits that keep the battery at its floor in the order the chains fix (all
+// necessary in that order, so ESTA would post them again one step at a time).
+std::vector<core::Precedence> MakeKeptOrderings(const core::Model& model, const core::Schedule& schedule) {
+  std::vector<core::Precedence> kept = MakeChainPrecedences(model, schedule);
+  const std::vector<core::Precedence> waits = core::MakeReservoirPrecedences(model, schedule);
+  kept.insert(kept.end(), waits.begin(), waits.end());
+  return kept;
 }
 
 }  // namespace
@@ -54,7 +65,7 @@ core::Status ReschedulingManager::Plan(const core::Model& model, const core::Sch
                          (!result.found || CalcMissionMakespan(*hint) <= CalcMissionMakespan(result.schedule));
   if (!result.found && !take_hint) return core::Status::Error("no initial plan: " + result.message);
   schedule_ = take_hint ? *hint : result.schedule;
-  kept_ = MakeChainPrecedences(model, schedule_);
+  kept_ = MakeKeptOrderings(model, schedule_);
   return core::Status();
 }
 
@@ -147,7 +158,7 @@ RepairOutcome ReschedulingManager::RepairOnce(const core::Model& model, Time now
     work = pos.network().propagation_work() + solved.iterations;
     if (!solved.found) return finish(false, work, solved.message);
     candidate = solved.schedule;
-    candidate_kept = MakeChainPrecedences(model, candidate);
+    candidate_kept = MakeKeptOrderings(model, candidate);
   }
   // IFLAT after a local repair: kept only when it shortens the mission.
   const std::vector<Time> previous_durations = durations_;
@@ -157,7 +168,7 @@ RepairOutcome ReschedulingManager::RepairOnce(const core::Model& model, Time now
     work += improved.iterations;
     if (improved.found && CalcMissionMakespan(improved.schedule) < CalcMissionMakespan(candidate)) {
       candidate = improved.schedule;
-      candidate_kept = MakeChainPrecedences(model, candidate);
+      candidate_kept = MakeKeptOrderings(model, candidate);
     }
   }
   durations_ = previous_durations;

@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "core/check.h"
+#include "core/reservoir.h"
 
 namespace roverloop::core {
 namespace {
@@ -130,6 +131,7 @@ struct Scratch {
   std::set<std::vector<int>> seen_mcs;
   std::vector<int> mcs;
   std::vector<Precedence> options;  // CollectCumulative: one set's options
+  std::vector<ReservoirEvent> events;  // CollectReservoir: one reservoir's consumptions
 };
 
 // Resources are numbered in one space: unary ones, then cumulative ones, then reservoirs.
@@ -759,49 +761,25 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
 }
 
 // The first time the reservoir drops below its floor in the earliest-start schedule,
-// with the one precedence that lets it recharge in time. With a constant production
-// rate and saturation at the ceiling, the level after consumption k is
-//   min over j <= k of (B_j + rate * (t_k - t_j) - E[j..k]),
-// where j is the origin (B = initial) or a consumption just before which the
-// reservoir was full (B = ceiling), and E[j..k] the consumptions from j to k. Taking the
-// binding j (the last time it was full), the floor holds iff
-//   t_k - t_j >= ceil((E[j..k] - (B_j - floor)) / rate),
-// a simple temporal constraint: the producer/consumer reduction (Simonis &
-// Cornelissens 1995) made exact under saturation. It is sound for the order of
-// consumptions in the current schedule, which later steps may change, so each pass
-// re-simulates until no conflict is left.
+// with the one precedence that lets it recharge in time (ReservoirWalk::Wait, the
+// producer/consumer reduction made exact under saturation; core/reservoir.h). It is
+// sound for the order of consumptions in the current schedule, which later steps may
+// change, so each pass re-simulates until no conflict is left.
 void CollectReservoir(const PartialOrderSchedule& pos, const Reservoir& r, int index,
                       Scratch& scratch, ConflictSet& out) {
   const Model& model = pos.model();
-  struct Event {
-    Time time;
-    int64_t amount;
-    PointId point;
-  };
-  std::vector<Event> events;
-  events.reserve(r.consumptions.size() + 1 +
-                 (r.transition_resource >= 0
-                      ? model.unary_resources[static_cast<size_t>(r.transition_resource)].activities.size()
-                      : 0));
-  for (const ReservoirConsumption& c : r.consumptions) events.push_back({pos.lb(c.at), c.amount, c.at});
+  std::vector<int>& seq = SortedOf(scratch, index);
   if (r.transition_resource >= 0) {
     const UnaryResource& u = model.unary_resources[static_cast<size_t>(r.transition_resource)];
     // The visit order, from the one of the last call (SortFromLast): one step moves few.
-    std::vector<int>& seq = SortedOf(scratch, index);
     SortFromLast(seq, u.activities.size(), [&](int a, int b) {
       const ActivityId x = u.activities[static_cast<size_t>(a)], y = u.activities[static_cast<size_t>(b)];
       return std::make_tuple(pos.lb(StartOf(x)), pos.lb(EndOf(x)), x) <
              std::make_tuple(pos.lb(StartOf(y)), pos.lb(EndOf(y)), y);
     });
-    auto cls = [&](int i) { return static_cast<size_t>(u.setup_class[static_cast<size_t>(i)]); };
-    if (!seq.empty() && !r.initial_transition.empty()) {
-      events.push_back({0, r.initial_transition[cls(seq[0])], kOrigin});
-    }
-    for (size_t k = 0; k + 1 < seq.size(); ++k) {
-      const ActivityId x = u.activities[static_cast<size_t>(seq[k])];
-      events.push_back({pos.lb(EndOf(x)), r.transition_energy[cls(seq[k])][cls(seq[k + 1])], EndOf(x)});
-    }
   }
+  std::vector<ReservoirEvent>& events = scratch.events;
+  MakeReservoirEvents(model, r, seq, [&](PointId p) { return pos.lb(p); }, events);
   // By time, ties in the order made (a stable sort), from the order of the last call.
   const size_t slot = static_cast<size_t>(index) - model.unary_resources.size() - model.cumulative_resources.size();
   if (scratch.reservoir_events.size() <= slot) scratch.reservoir_events.resize(slot + 1);
@@ -810,32 +788,14 @@ void CollectReservoir(const PartialOrderSchedule& pos, const Reservoir& r, int i
     const Time ta = events[static_cast<size_t>(a)].time, tb = events[static_cast<size_t>(b)].time;
     return ta != tb ? ta < tb : a < b;
   });
-  int64_t level = r.initial;
-  Time now = 0;
-  PointId base_point = kOrigin;
-  int64_t base_level = r.initial;
-  int64_t since_base = 0;
+  ReservoirWalk level(r);
   for (int i : by_time) {
-    const Event& e = events[static_cast<size_t>(i)];
-    const Time dt = e.time - now;
-    if (r.production_per_unit > 0 && dt > 0 && level + r.production_per_unit * dt >= r.ceiling) {
-      level = r.ceiling;
-      base_point = e.point;
-      base_level = r.ceiling;
-      since_base = 0;
-    } else if (r.production_per_unit > 0 && dt > 0) {
-      level += r.production_per_unit * dt;
-    }
-    now = e.time;
-    since_base += e.amount;
-    level -= e.amount;
-    if (level >= r.floor) continue;
+    const ReservoirEvent& e = events[static_cast<size_t>(i)];
+    level.Take(e);
+    if (!level.below_floor()) continue;
     // No option when nothing can recharge it in time: the conflict is a dead end.
-    if (r.production_per_unit > 0 && e.point != base_point && e.point != kOrigin) {
-      const int64_t deficit = since_base - (base_level - r.floor);
-      const Time lag = (deficit + r.production_per_unit - 1) / r.production_per_unit;
-      out.options.push_back({base_point, e.point, lag});
-    }
+    Precedence wait;
+    if (level.Wait(e, &wait)) out.options.push_back(wait);
     out.Close(index);
     return;
   }

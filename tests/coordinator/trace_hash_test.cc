@@ -41,7 +41,7 @@ TEST(TraceHash, LabSingleWithItsEventsFile) {
   core::StatusOr<proto::EventScript> script =
       proto::LoadEventScriptFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto");
   ASSERT_TRUE(script.ok()) << script.status().message();
-  EXPECT_EQ(HashOf(Load("lab-single"), &*script), "3a1b90e2cf9a553a");
+  EXPECT_EQ(HashOf(Load("lab-single"), &*script), "aa27546faab1f1d4");
 }
 
 TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "a2ba7963ac9ee68c"); }
@@ -56,7 +56,7 @@ TEST(TraceHash, SameOnAThreadPoolOfAnySize) {
       proto::LoadEventScriptFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto");
   ASSERT_TRUE(script.ok()) << script.status().message();
   for (int threads : {1, 2, 4}) {
-    EXPECT_EQ(HashOf(Load("lab-single"), &*script, threads), "3a1b90e2cf9a553a") << threads << " threads";
+    EXPECT_EQ(HashOf(Load("lab-single"), &*script, threads), "aa27546faab1f1d4") << threads << " threads";
     EXPECT_EQ(HashOf(ThreeRovers(), nullptr, threads), "920d841e2b51b327") << threads << " threads";
   }
 }
