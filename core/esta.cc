@@ -153,20 +153,31 @@ int64_t CumulativeCapacity(const Model& model, int resource) {
 // Sorts `order` (a permutation of 0 .. n-1, or empty the first time) by `less`, a
 // strict total order: the result does not depend on where it starts. From the order
 // of the previous step an insertion sort costs the items that moved.
+// Returns the positions [first, last) that changed (all of them after a full sort).
+struct Span {
+  size_t first = 0;
+  size_t last = 0;
+};
 template <typename Less>
-void SortFromLast(std::vector<int>& order, size_t n, Less less) {
+Span SortFromLast(std::vector<int>& order, size_t n, Less less) {
   if (order.size() != n) {
     order.resize(n);
     for (size_t i = 0; i < n; ++i) order[i] = static_cast<int>(i);
     std::sort(order.begin(), order.end(), less);
-    return;
+    return {0, n};
   }
+  Span changed{n, 0};
   for (size_t i = 1; i < n; ++i) {
     const int item = order[i];
+    if (!less(item, order[i - 1])) continue;
     size_t j = i;
     for (; j > 0 && less(item, order[j - 1]); --j) order[j] = order[j - 1];
     order[j] = item;
+    changed.first = std::min(changed.first, j);
+    changed.last = i + 1;
   }
+  if (changed.first > changed.last) changed.first = changed.last;
+  return changed;
 }
 
 std::vector<int>& SortedOf(Scratch& scratch, int resource) {
@@ -311,21 +322,31 @@ class UnaryConflicts {
       if (best_ >= 0) Offer(static_cast<size_t>(best_), out);
       return;
     }
+    // The first row of least rank, then offered alone: what offering every row in turn
+    // would keep. The scan stops at a row ranked at or below out.least_rank (kForced):
+    // offered, it would settle `out`, and no later row of the resource ranks below it.
     best_ = -1;
+    Time best_rank = std::numeric_limits<Time>::max();
+    int64_t rows = 0;  // rows with a pair: each counts as a conflict offered
+    bool timed_out = false;
     for (size_t p = 0; p < order_.size(); ++p) {
       const size_t i = static_cast<size_t>(order_[p]);
-      if (dirty_[i] && !RankRow(p, out)) return;
-      if (partner_[i] < 0) continue;
-      if (best_ < 0 || rank_[i] < rank_[static_cast<size_t>(best_)]) best_ = static_cast<int>(i);
-      Offer(i, out);
-      // Settled by this row: a rank at the least there is (kForced), so no later row
-      // of the resource ranks below it either, and best_ is the resource's.
-      if (out.settled()) {
-        touched_ = out.timed_out;
-        return;
+      if (dirty_[i] && !RankRow(p, out)) {
+        timed_out = true;
+        break;
       }
+      if (partner_[i] < 0) continue;
+      ++rows;
+      if (rank_[i] >= best_rank) continue;
+      best_ = static_cast<int>(i);
+      best_rank = rank_[i];
+      if (best_rank <= out.least_rank) break;
     }
-    touched_ = false;
+    if (best_ >= 0) {
+      out.count += rows - 1;
+      Offer(static_cast<size_t>(best_), out);
+    }
+    touched_ = timed_out || out.timed_out;
   }
 
  private:
@@ -356,16 +377,17 @@ class UnaryConflicts {
     const ActivityId a = r_->activities[i];
     return {pos.lb(StartOf(a)), pos.lb(EndOf(a)), pos.ub(StartOf(a))};
   }
-  void Sort() {
-    SortFromLast(order_, now_.size(), [&](int a, int b) {
+  Span Sort() {
+    return SortFromLast(order_, now_.size(), [&](int a, int b) {
       return now_[a].start != now_[b].start ? now_[a].start < now_[b].start : a < b;
     });
   }
-  // The bounds in the order, for the pair scans to read in sequence.
-  void Lay() {
+  // The bounds in the order at positions [span.first, span.last), for the pair scans to
+  // read in sequence.
+  void Lay(Span span) {
     row_.resize(order_.size());
     position_.resize(order_.size());
-    for (size_t p = 0; p < order_.size(); ++p) {
+    for (size_t p = span.first; p < span.last; ++p) {
       const size_t i = static_cast<size_t>(order_[p]);
       position_[i] = static_cast<int>(p);
       row_[p] = {now_[i], classes_ > 0 ? static_cast<size_t>(r_->setup_class[i]) : 0};
@@ -392,12 +414,13 @@ class UnaryConflicts {
       span_ = std::max(span_, Reach(i) - now_[i].start);
     }
     Sort();
-    Lay();
+    Lay({0, order_.size()});
   }
 
   // Re-reads the moved activities, re-sorts, and marks the rows they can affect.
   void Update(const PartialOrderSchedule& pos) {
     changes_.clear();
+    changed_rows_.clear();
     bool resort = false;
     ++stamp_;
     // The log of moves serves rows ranked since log_floor_; kept to a few per activity.
@@ -411,6 +434,7 @@ class UnaryConflicts {
       const Bounds b = Read(pos, i);
       if (b == now_[i]) continue;
       changes_.push_back({now_[i].start, b.start});
+      changed_rows_.push_back(static_cast<int>(i));
       touched_ = true;
       resort = resort || b.start != now_[i].start;
       now_[i] = b;
@@ -420,8 +444,9 @@ class UnaryConflicts {
       log_.push_back({stamp_, static_cast<int>(i)});
     }
     moved_.clear();
-    if (resort) Sort();
-    if (!changes_.empty()) Lay();
+    // Only the positions the sort changed are laid again, and the rows whose bounds did.
+    if (resort) Lay(Sort());
+    for (int m : changed_rows_) row_[static_cast<size_t>(position_[static_cast<size_t>(m)])].bounds = now_[static_cast<size_t>(m)];
     auto start_of = [&](int a) { return now_[static_cast<size_t>(a)].start; };
     // When marking would visit more rows than there are, every row is marked: the
     // rows are ranked lazily anyway, as far as the scan goes.
@@ -554,6 +579,7 @@ class UnaryConflicts {
   std::vector<uint8_t> moved_flag_;
   std::vector<int> moved_;
   std::vector<std::pair<Time, Time>> changes_;  // (earliest start before, after)
+  std::vector<int> changed_rows_;                // the activities of changes_
   int64_t pairs_ = 0;
   size_t classes_ = 0;           // setup classes (0: no setups)
   std::vector<Time> setup_;      // [class * classes_ + class]
