@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <set>
+#include <span>
 #include <tuple>
 
 #include "core/check.h"
@@ -111,6 +112,50 @@ struct ConflictSet {
   }
 };
 
+// What the last ranked sweep of one cumulative resource found (CollectCumulative): the
+// earliest times it swept, and the peaks it reached, in order, each with the sweep's
+// state after it and the sets sampled there.
+struct CumulativeSweep {
+  struct Peak {
+    Time time = 0;
+    size_t next = 0;       // the next use to start, in the sweep's order
+    size_t ended = 0;      // uses ended by then, in order of earliest end
+    int64_t demand = 0;    // of the uses active then
+    int members = 0;       // [members, next peak's members) in `members`
+    int mcs = 0;           // its sets: [mcs, mcs_end) in mcs_begin
+    int mcs_end = 0;
+  };
+  std::vector<Time> from;  // the uses' earliest starts and ends as swept (empty: never)
+  std::vector<Time> to;
+  std::vector<Peak> peaks;
+  std::vector<int> members;       // each peak's members by decreasing demand
+  std::vector<int> mcs_members;   // the sets' members, flat
+  std::vector<int> mcs_begin{0};  // set m is mcs_members[mcs_begin[m] .. mcs_begin[m + 1])
+  bool complete = false;          // the sweep reached the last use
+
+  // Keeps the peaks before `time` only.
+  void Truncate(Time time) {
+    complete = false;
+    size_t keep = 0;
+    while (keep < peaks.size() && peaks[keep].time < time) ++keep;
+    if (keep == peaks.size()) return;
+    members.resize(static_cast<size_t>(peaks[keep].members));
+    mcs_begin.resize(static_cast<size_t>(peaks[keep].mcs) + 1);
+    mcs_members.resize(static_cast<size_t>(mcs_begin.back()));
+    peaks.resize(keep);
+  }
+  void Open(Time time, size_t next, size_t ended, int64_t demand, const std::vector<int>& peak) {
+    const int set = static_cast<int>(mcs_begin.size()) - 1;
+    peaks.push_back({time, next, ended, demand, static_cast<int>(members.size()), set, set});
+    members.insert(members.end(), peak.begin(), peak.end());
+  }
+  void AddSet(const std::vector<int>& mcs) {
+    mcs_members.insert(mcs_members.end(), mcs.begin(), mcs.end());
+    mcs_begin.push_back(static_cast<int>(mcs_members.size()));
+    ++peaks.back().mcs_end;
+  }
+};
+
 // Scratch reused across the steps of a pass.
 struct Scratch {
   std::vector<int> order;
@@ -132,6 +177,10 @@ struct Scratch {
   std::vector<int> mcs;
   std::vector<Precedence> options;  // CollectCumulative: one set's options
   std::vector<ReservoirEvent> events;  // CollectReservoir: one reservoir's consumptions
+  std::vector<CumulativeSweep> sweeps;  // per cumulative resource
+  bool reuse_sweeps = false;            // EstaOptions::reuse_sweeps
+  std::vector<int> peak_sets;           // CollectCumulative: one peak's sets, flat
+  std::vector<int> peak_set_begin;
 };
 
 // Resources are numbered in one space: unary ones, then cumulative ones, then reservoirs.
@@ -634,6 +683,12 @@ struct CumulativeBest {
 // demand make the first over-committing prefix from any index minimal: dropping any
 // member removes at least the demand of the last one added. With `urgent`, the first
 // set of least RankUrgency is kept there as well.
+//
+// Ranked (by RankUrgency or RankFeasible), the sweep is incremental: which sets it
+// samples depends on the uses' earliest times only, not on their latest ones, so the
+// peaks of the last sweep (CumulativeSweep) that come before the earliest time any use
+// moved from or to are the ones a new sweep would find there. Their sets are ranked
+// again from the current bounds, and the sweep resumes from the last of them.
 void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource& r, int index,
                        McsSampling sampling, Scratch& scratch, ConflictSet& out,
                        CumulativeBest* urgent = nullptr) {
@@ -659,14 +714,12 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
   std::vector<int>& by_end = scratch.sorted_end[static_cast<size_t>(index)];
   SortFromLast(by_end, n, [&](int a, int b) { return to[a] != to[b] ? to[a] < to[b] : a < b; });
   scratch.seen_mcs.clear();
-  int64_t demand = 0;
-  size_t ended = 0;
   auto by_demand = [&](int a, int b) {
     return r.uses[a].amount != r.uses[b].amount ? r.uses[a].amount > r.uses[b].amount : a < b;
   };
   // The options of set `mcs`, every ordering of two members (a's end before b's start).
   auto& options = scratch.options;
-  auto lay_options = [&](const std::vector<int>& mcs) {
+  auto lay_options = [&](std::span<const int> mcs) {
     options.clear();
     for (int a : mcs) {
       for (int b : mcs) {
@@ -679,12 +732,12 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
   // out only when it is kept.
   const bool by_urgency = out.rank == RankUrgency;
   const bool by_feasibility = out.rank == RankFeasible;
-  auto emit = [&](std::vector<int>& mcs) {
+  auto emit = [&](std::span<const int> mcs) {
     if (!by_urgency && !by_feasibility) {
       // A repeated set ranks as its first copy and so is never kept over it: only a
       // full list needs them removed.
       if (!out.rank) {
-        std::vector<int> key = mcs;
+        std::vector<int> key(mcs.begin(), mcs.end());
         std::sort(key.begin(), key.end());
         if (!scratch.seen_mcs.insert(key).second) return;
       }
@@ -720,8 +773,13 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
       ++out.count;
     }
   };
-  // The peak's members by decreasing demand, kept from peak to peak: the uses that
-  // started since the last peak are sorted and merged in, those that ended dropped.
+  // The sweep's state: the next use to start, how many have ended, the demand of those
+  // active, and the peak's members by decreasing demand, kept from peak to peak: the
+  // uses that started since the last peak are sorted and merged in, those that ended
+  // dropped.
+  size_t next = 0;
+  size_t ended = 0;
+  int64_t demand = 0;
   auto& peak = scratch.peak;
   auto& started = scratch.active;
   auto& merged = scratch.merged;
@@ -734,7 +792,46 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
   auto& last_position = scratch.last_position;
   auto& gap = scratch.gap;
   last_position.assign(n, -1);
-  for (size_t k = 0; k < order.size(); ++k) {
+  CumulativeSweep* sweep = nullptr;
+  if ((by_urgency || by_feasibility) && scratch.reuse_sweeps) {
+    const size_t slot = static_cast<size_t>(index) - pos.model().unary_resources.size();
+    if (scratch.sweeps.size() <= slot) scratch.sweeps.resize(slot + 1);
+    sweep = &scratch.sweeps[slot];
+    // The earliest time a use moved from or to: peaks before it stand.
+    Time moved = std::numeric_limits<Time>::max();
+    if (sweep->from.size() != n) {
+      moved = std::numeric_limits<Time>::min();
+    } else {
+      for (size_t u = 0; u < n; ++u) {
+        if (from[u] == sweep->from[u] && to[u] == sweep->to[u]) continue;
+        moved = std::min({moved, from[u], to[u], sweep->from[u], sweep->to[u]});
+      }
+    }
+    sweep->from = from;
+    sweep->to = to;
+    if (moved != std::numeric_limits<Time>::max()) {
+      sweep->Truncate(moved);
+    }
+    for (const CumulativeSweep::Peak& p : sweep->peaks) {
+      for (int m = p.mcs; m < p.mcs_end; ++m) {
+        emit(std::span<const int>(sweep->mcs_members).subspan(
+            static_cast<size_t>(sweep->mcs_begin[static_cast<size_t>(m)]),
+            static_cast<size_t>(sweep->mcs_begin[static_cast<size_t>(m) + 1] - sweep->mcs_begin[static_cast<size_t>(m)])));
+        if (out.settled()) return;
+      }
+    }
+    if (sweep->complete) return;
+    if (!sweep->peaks.empty()) {
+      const CumulativeSweep::Peak& p = sweep->peaks.back();
+      next = p.next;
+      ended = p.ended;
+      demand = p.demand;
+      peak.assign(sweep->members.begin() + p.members, sweep->members.end());
+      for (size_t x = 0; x < peak.size(); ++x) last_position[static_cast<size_t>(peak[x])] = static_cast<int>(x);
+    }
+  }
+  auto& mcs = scratch.mcs;
+  for (size_t k = next; k < order.size(); ++k) {
     const Time t = from[order[k]];
     // Every use that ends by t started before it, so it was added already.
     for (; ended < n && to[by_end[ended]] <= t; ++ended) {
@@ -760,7 +857,12 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
       gap[x] = was < 0 || (x > 0 && last_position[static_cast<size_t>(peak[x - 1])] + 1 != was);
     }
     for (size_t x = 0; x < peak.size(); ++x) last_position[static_cast<size_t>(peak[x])] = static_cast<int>(x);
-    auto& mcs = scratch.mcs;
+    // The peak's sets, all sampled before any is ranked, so that the sweep can keep them.
+    if (sweep != nullptr) sweep->Open(t, k + 1, ended, demand, peak);
+    auto& sets = scratch.peak_sets;
+    auto& set_begin = scratch.peak_set_begin;
+    sets.clear();
+    set_begin.assign(1, 0);
     for (size_t i = 0; i < peak.size(); ++i) {
       const size_t j_end = sampling == McsSampling::kQuadratic ? peak.size() : i + 2;
       bool any = false;
@@ -778,12 +880,19 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
         if (sum <= r.capacity) break;
         any = true;
         if (repeated) continue;
-        emit(mcs);
-        if (out.settled()) return;
+        sets.insert(sets.end(), mcs.begin(), mcs.end());
+        set_begin.push_back(static_cast<int>(sets.size()));
+        if (sweep != nullptr) sweep->AddSet(mcs);
       }
       if (!any) break;
     }
+    for (size_t m = 0; m + 1 < set_begin.size(); ++m) {
+      emit(std::span<const int>(sets).subspan(static_cast<size_t>(set_begin[m]),
+                                              static_cast<size_t>(set_begin[m + 1] - set_begin[m])));
+      if (out.settled()) return;
+    }
   }
+  if (sweep != nullptr) sweep->complete = true;
 }
 
 // The first time the reservoir drops below its floor in the earliest-start schedule,
@@ -1050,6 +1159,7 @@ EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, P
     ~LogScope() { pos.LogChanges(false); }
   } log_scope(schedule);
   Scratch scratch;
+  scratch.reuse_sweeps = options.reuse_sweeps;
   ConflictSet conflicts;
   ConflictSet probe;
   std::vector<std::pair<Time, int>> ranked;  // (slack, option) of the chosen conflict

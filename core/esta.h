@@ -32,6 +32,11 @@ struct EstaOptions {
   double randomization = 0.0;
   /// Upper bound on precedences posted in one pass (a deterministic work limit).
   int64_t max_steps = int64_t{1} << 40;
+  /// Keep each cumulative resource's contention peaks from step to step, sweeping again
+  /// only from the earliest time a use moved. Off, every step sweeps each profile from
+  /// scratch: the reference that tests hold the incremental sweep to. The decisions are
+  /// the same either way.
+  bool reuse_sweeps = true;
   /// A wall-clock safety cap: the pass stops (unsolved, EstaResult::hit_time_limit)
   /// once this time has passed, checked at every step and during long conflict scans.
   /// A pass that hits it depends on the machine's speed.

@@ -11,7 +11,9 @@
 
 #include "core/partial_order_schedule.h"
 #include "core/random.h"
+#include "core/robot_model.h"
 #include "core/validator.h"
+#include "tests/core/random_fleet.h"
 
 namespace roverloop::core {
 namespace {
@@ -527,6 +529,52 @@ TEST(EstaProperty, PassPostsWhatAFullScanChoosesOnProfiles) {
   // Without maximal lags every profile levels; the family takes real steps (2295).
   EXPECT_EQ(solved, 300);
   EXPECT_GT(steps, 2000);
+}
+
+// The pass keeps each cumulative profile's peaks from step to step and sweeps again
+// only from where a use moved (EstaOptions::reuse_sweeps); sweeping every profile from
+// scratch at every step must post the same precedences, in the same order. Robot models
+// exercise both rankings that reuse a sweep: the most urgent conflict and the lookahead's
+// probe for a set with no feasible ordering after each arm ordering.
+TEST(EstaProperty, ReusedSweepsPostWhatSweepsFromScratchPost) {
+  int64_t steps = 0;
+  int solved = 0, dead_ends = 0;
+  for (uint64_t seed = 1; seed <= 120; ++seed) {
+    Prng prng(Prng::DeriveSeed(seed, 19));
+    fleet_test::RandomFleetOptions options;
+    options.energy = prng.Bernoulli(0.5);
+    RobotProblem problem = fleet_test::MakeRandomProblem(seed, 1, static_cast<int>(prng.UniformInt(3, 9)),
+                                                         static_cast<int>(prng.UniformInt(1, 3)), options);
+    problem.rovers[0].capacity = static_cast<int>(prng.UniformInt(1, 3));
+    const StatusOr<RobotModel> robot = CompileRobotProblem(problem);
+    ASSERT_TRUE(robot.ok()) << robot.status().message();
+    const StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(robot->model);
+    ASSERT_TRUE(made.ok()) << made.status().message();
+    PartialOrderSchedule reused = *made;
+    PartialOrderSchedule scratch = *made;
+    EstaOptions from_scratch;
+    from_scratch.reuse_sweeps = false;
+    const EstaResult a = RunEsta(reused, EstaOptions(), nullptr);
+    const EstaResult b = RunEsta(scratch, from_scratch, nullptr);
+    EXPECT_EQ(a.solved, b.solved) << "seed " << seed;
+    EXPECT_EQ(a.dead_end, b.dead_end) << "seed " << seed;
+    const std::vector<Precedence> got = reused.AllPosted();
+    const std::vector<Precedence> expected = scratch.AllPosted();
+    ASSERT_EQ(got.size(), expected.size()) << "seed " << seed;
+    for (size_t k = 0; k < got.size(); ++k) {
+      ASSERT_TRUE(got[k].from == expected[k].from && got[k].to == expected[k].to && got[k].lag == expected[k].lag)
+          << "seed " << seed << ", precedence " << k;
+    }
+    steps += a.steps;
+    solved += a.solved;
+    dead_ends += !a.solved;
+  }
+  // The family takes real steps and both outcomes (measured: 10703 precedences, 119
+  // levelled, 1 dead end; a sweep that resumes after a use's end moved, as if only its
+  // start counted, fails it).
+  EXPECT_GT(steps, 8000);
+  EXPECT_GT(solved, 100);
+  EXPECT_GT(dead_ends, 0);
 }
 
 // The step limit stops a pass and says so.
