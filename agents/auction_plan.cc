@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "agents/schedule_chaining.h"
+#include "core/chaining.h"
 #include "core/esta.h"
 #include "core/iflat.h"
 #include "core/random.h"
@@ -69,7 +69,7 @@ core::StatusOr<Insertion> PlanJobs(const core::RobotProblem& problem, int rover,
   const core::SolveResult solved = core::SolveIflat(model, restarts);
   if (!solved.found) return core::Status::Error("no plan for " + std::to_string(jobs.size()) + " jobs: " + solved.message);
   out.cost = CostOf(*robot, solved.schedule);
-  out.posted = MakeChainPrecedences(model, solved.schedule);
+  out.posted = core::MakeChainPrecedences(model, solved.schedule);
   return out;
 }
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "agents/schedule_chaining.h"
+#include "core/chaining.h"
 #include "core/esta.h"
 #include "core/random.h"
 #include "core/solver.h"
@@ -44,6 +44,8 @@ core::Status ReschedulingManager::Plan(const core::Model& model, const core::Sch
   solver.local_search = false;
   solver.iflat.max_fail = options_.plan_max_fail;
   solver.iflat.max_iterations = options_.plan_max_iterations;
+  solver.chaining_above = options_.plan_chaining_above;
+  solver.first_pass_max_steps = options_.plan_first_pass_max_steps;
   // Without IFLAT's restarts for now: with them the plans change and two fleet tests
   // fail (an executed facility overlap after a collision's repair, central above
   // round-robin on one seed); the lead decides at the merge.
@@ -54,7 +56,7 @@ core::Status ReschedulingManager::Plan(const core::Model& model, const core::Sch
                          (!result.found || CalcMissionMakespan(*hint) <= CalcMissionMakespan(result.schedule));
   if (!result.found && !take_hint) return core::Status::Error("no initial plan: " + result.message);
   schedule_ = take_hint ? *hint : result.schedule;
-  kept_ = MakeChainPrecedences(model, schedule_);
+  kept_ = core::MakeChainPrecedences(model, schedule_);
   return core::Status();
 }
 
@@ -147,7 +149,7 @@ RepairOutcome ReschedulingManager::RepairOnce(const core::Model& model, Time now
     work = pos.network().propagation_work() + solved.iterations;
     if (!solved.found) return finish(false, work, solved.message);
     candidate = solved.schedule;
-    candidate_kept = MakeChainPrecedences(model, candidate);
+    candidate_kept = core::MakeChainPrecedences(model, candidate);
   }
   // IFLAT after a local repair: kept only when it shortens the mission.
   const std::vector<Time> previous_durations = durations_;
@@ -157,7 +159,7 @@ RepairOutcome ReschedulingManager::RepairOnce(const core::Model& model, Time now
     work += improved.iterations;
     if (improved.found && CalcMissionMakespan(improved.schedule) < CalcMissionMakespan(candidate)) {
       candidate = improved.schedule;
-      candidate_kept = MakeChainPrecedences(model, candidate);
+      candidate_kept = core::MakeChainPrecedences(model, candidate);
     }
   }
   durations_ = previous_durations;

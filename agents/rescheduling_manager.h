@@ -20,6 +20,7 @@
 #include "core/model.h"
 #include "core/iflat.h"
 #include "core/partial_order_schedule.h"
+#include "core/solver.h"
 #include "core/status.h"
 #include "proto/spa.pb.h"
 
@@ -52,6 +53,13 @@ struct ReschedulingOptions {
   /// The initial plan's IFLAT budget (core::Solve).
   int64_t plan_max_fail = 200;
   int64_t plan_max_iterations = 5000;
+  /// The initial plan's first schedule (core::SolverOptions::chaining_above and
+  /// first_pass_max_steps): a serial schedule chained into a partial order when a
+  /// resource has more than plan_chaining_above activities, or when ESTA's first pass
+  /// posts plan_first_pass_max_steps precedences without levelling every conflict.
+  /// Work, not wall time, so that a run stays a function of its scenario and seed.
+  int64_t plan_chaining_above = core::SolverOptions{}.chaining_above;
+  int64_t plan_first_pass_max_steps = 30000;
   /// Seed of every solve; repair number n draws from Prng::SeedFor(seed, "repair/n").
   uint64_t seed = 1;
 };

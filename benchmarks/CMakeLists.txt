@@ -19,3 +19,5 @@ target_compile_definitions(world_benchmark PRIVATE ROVERLOOP_SCENARIOS_DIR="${PR
 # The bid benchmark drives one agent's session (agents) on a generated scenario.
 target_link_libraries(bid_benchmark PRIVATE roverloop_agents roverloop_proto)
 target_link_libraries(scenario_loading_benchmark PRIVATE roverloop_proto)
+# The chaining benchmark draws its scenarios from the generator (proto).
+target_link_libraries(chaining_benchmark PRIVATE roverloop_proto)

@@ -28,6 +28,7 @@ struct PlanFlags {
   std::optional<uint64_t> seed;
   double time_limit_s = 10.0;
   int64_t max_fail = 5000;
+  int64_t chaining_above = core::SolverOptions{}.chaining_above;
   bool json = false;
   std::string gantt;
   // Plan the fleet as `run` would (coordinator/goal_dispatch.h), without running it.
@@ -128,6 +129,7 @@ int RunPlan(const PlanFlags& flags) {
   if (remaining) {
     options.time_limit_s = *remaining;
     options.iflat.max_fail = flags.max_fail;
+    options.chaining_above = flags.chaining_above;
     result = core::Solve(robot->model, options);
   }
   if (!result.found && (!remaining || result.hit_time_limit)) {
@@ -162,6 +164,7 @@ int RunPlan(const PlanFlags& flags) {
       for (const core::Violation& v : report->violations) out["violations"].push_back(v.message);
     }
     out["first_makespan"] = result.found ? nlohmann::ordered_json(result.first_makespan) : nlohmann::ordered_json();
+    out["first_chained"] = result.first_chained;
     out["lower_bound"] = lower_bound();
     out["iterations"] = result.iterations;
     out["stopped"] = result.message;
@@ -178,7 +181,8 @@ int RunPlan(const PlanFlags& flags) {
       return 2;
     }
     std::cout << FormatRobotSchedule(*problem, *robot, result.schedule);
-    std::cout << "makespan " << result.schedule.makespan << " (first ESTA pass "
+    std::cout << "makespan " << result.schedule.makespan
+              << (result.first_chained ? " (first schedule by chaining " : " (first ESTA pass ")
               << result.first_makespan << ", lower bound " << lower_bound() << "), "
               << result.iterations << " IFLAT iterations\n";
     std::cout << "valid    " << (valid ? "yes" : "NO") << "\n";
@@ -237,6 +241,10 @@ void AddPlanCommands(CLI::App& app) {
       ->check(FiniteNumberIn(0.0, true, kMaxTimeLimitSeconds, "seconds"));
   plan->add_option("--max-fail", flags->max_fail, "Stop after this many IFLAT iterations without improvement")
       ->check(WholeNumberIn(1, std::numeric_limits<int64_t>::max()));
+  plan->add_option("--chaining-above", flags->chaining_above,
+                   "Start from a chained serial schedule instead of ESTA when a resource has more than this "
+                   "many activities (0: only when ESTA's first pass runs out of its time share)")
+      ->check(WholeNumberIn(0, std::numeric_limits<int64_t>::max()));
   plan->add_flag("--json", flags->json, "Print one JSON object: schedule, battery and the problem");
   plan->add_option("--gantt", flags->gantt, "Also write the schedule as an SVG Gantt chart to this file");
   plan->add_option("--dispatch", flags->dispatch,

@@ -41,6 +41,7 @@ struct SolveFlags {
   uint64_t seed = 1;
   double time_limit_s = 10.0;
   int64_t max_fail = 5000;
+  int64_t chaining_above = core::SolverOptions{}.chaining_above;
   bool json = false;
   std::string csv;
   // fms only: vehicles, and what the makespan counts.
@@ -69,6 +70,10 @@ void AddSearchFlags(CLI::App& command, SolveFlags& flags) {
   command.add_option("--max-fail", flags.max_fail,
                      "Stop after this many IFLAT iterations without improvement")
       ->check(WholeNumberIn(1, std::numeric_limits<int64_t>::max()));
+  command.add_option("--chaining-above", flags.chaining_above,
+                     "Start from a chained serial schedule instead of ESTA when a resource has more than "
+                     "this many activities (0: only when ESTA's first pass runs out of its time share)")
+      ->check(WholeNumberIn(0, std::numeric_limits<int64_t>::max()));
   command.add_option("--vehicles", flags.vehicles,
                      "fms: vehicles (AGVs of capacity 1 at the L/U station); more than one plans them "
                      "jointly (core/fleet_solve.h)")
@@ -107,6 +112,7 @@ core::SolverOptions MakeOptions(const SolveFlags& flags) {
   options.seed = flags.seed;
   options.time_limit_s = flags.time_limit_s;
   options.iflat.max_fail = flags.max_fail;
+  options.chaining_above = flags.chaining_above;
   return options;
 }
 
@@ -282,6 +288,7 @@ int RunSolve(const SolveFlags& flags) {
     if (!solved->job_rover.empty()) out["trip_vehicle"] = solved->job_rover;
     out["lower_bound"] = result.lower_bound;
     out["first_makespan"] = result.found ? nlohmann::ordered_json(result.first_makespan) : nlohmann::ordered_json();
+    out["first_chained"] = result.first_chained;
     out["iterations"] = result.iterations;
     out["local_search_iterations"] = result.local_search_iterations;
     out["iteration_of_best"] = result.iteration_of_best;
@@ -299,7 +306,8 @@ int RunSolve(const SolveFlags& flags) {
               << " cumulative resources)\n";
     if (result.found) {
       std::cout << "makespan    " << result.schedule.makespan << "  (lower bound "
-                << result.lower_bound << ", first ESTA pass " << result.first_makespan << ")\n";
+                << result.lower_bound << (result.first_chained ? ", first schedule by chaining " : ", first ESTA pass ")
+                << result.first_makespan << ")\n";
       std::cout << "valid       " << (valid ? "yes" : "NO") << "\n";
       if (report) {
         for (const core::Violation& v : report->violations) std::cout << "  " << v.message << "\n";

@@ -5,9 +5,11 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <utility>
 #include <vector>
 
+#include "core/chaining.h"
 #include "core/check.h"
 
 namespace roverloop::core {
@@ -156,34 +158,80 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
     result.message = made.status().message();
     return result;
   }
-  const PartialOrderSchedule empty = std::move(made).value();
-  result.lower_bound = std::max(CalcMakespanLowerBound(empty), options.target_makespan);
+  PartialOrderSchedule current = std::move(made).value();
+  result.lower_bound = std::max(CalcMakespanLowerBound(current), options.target_makespan);
   Prng prng(Prng::DeriveSeed(options.seed, 1));
   auto out_of_time = [&] {
     return options.time_limit_s > 0.0 && SecondsSince(start) >= options.time_limit_s;
+  };
+  // The network with no solver precedence, kept only when something starts again from
+  // it (a copy costs as much as the network: not on a chained first schedule alone).
+  std::optional<PartialOrderSchedule> empty;
+  if (options.first_solution != FirstSolution::kChaining || options.restart_after > 0) empty = current;
+  auto reset = [&] {
+    if (empty) {
+      current = *empty;
+      return;
+    }
+    std::vector<int> all(static_cast<size_t>(current.num_posted()));
+    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+    current.Retract(all);
   };
 
   // Every pass stops at the time limit too, the first one included: on a large
   // problem one pass may take longer than the whole limit.
   const double first_limit_s =
       options.first_solution_time_limit_s > 0.0 ? options.first_solution_time_limit_s : options.time_limit_s;
+  auto after = [&](double seconds) {
+    return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  };
   EstaOptions esta = options.esta;
-  if (first_limit_s > 0.0) {
-    esta.deadline = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(first_limit_s));
+  if (first_limit_s > 0.0) esta.deadline = after(first_limit_s);
+  if (first_limit_s > 0.0 && SecondsSince(start) >= first_limit_s) {
+    result.hit_time_limit = true;
+    result.message = "no schedule within the time limit of " + FormatSeconds(first_limit_s) + " s: raise the time limit";
+    result.seconds = SecondsSince(start);
+    return result;
   }
+  // A serial schedule chained into a partial order (core/chaining.h).
+  auto chain = [&] {
+    ChainingOptions chaining;
+    chaining.deadline = esta.deadline;
+    StatusOr<Schedule> serial = MakeSerialSchedule(model, chaining);
+    if (serial.ok() && ChainSchedule(*serial, current, options.horizon_margin).ok()) return true;
+    reset();
+    return false;
+  };
   // First solution: the deterministic ESTA, then randomized restarts if it dead-ends.
-  PartialOrderSchedule current = empty;
-  EstaResult pass = RunEsta(current, esta, &prng);
+  bool chained = options.first_solution == FirstSolution::kChaining && chain();
+  EstaResult pass;
+  if (!chained) {
+    EstaOptions first = esta;
+    if (options.first_solution == FirstSolution::kEstaThenChaining) {
+      if (first_limit_s > 0.0) first.deadline = after(options.esta_share * first_limit_s);
+      if (options.first_pass_max_steps > 0) first.max_steps = std::min(first.max_steps, options.first_pass_max_steps);
+    }
+    pass = RunEsta(current, first, &prng);
+    const bool stopped = !pass.solved && (pass.hit_time_limit || pass.steps >= first.max_steps);
+    if (options.first_solution == FirstSolution::kEstaThenChaining && stopped) {
+      reset();
+      chained = chain();
+      // What is left of the limit goes to a whole ESTA pass when chaining fails too.
+      if (!chained) pass = RunEsta(current, esta, &prng);
+    }
+  }
   EstaOptions restart = esta;
   restart.randomization = std::max(restart.randomization, 0.1);
-  for (int64_t attempt = 0; !pass.solved && !pass.hit_time_limit && attempt < options.initial_attempts; ++attempt) {
+  for (int64_t attempt = 0; !chained && !pass.solved && !pass.hit_time_limit && attempt < options.initial_attempts;
+       ++attempt) {
     if (first_limit_s > 0.0 && SecondsSince(start) >= first_limit_s) {
       pass.hit_time_limit = true;
       break;
     }
-    current = empty;
+    reset();
     pass = RunEsta(current, restart, &prng);
   }
+  if (chained) pass.solved = true;
   if (!pass.solved) {
     result.hit_time_limit = pass.hit_time_limit;
     result.message = pass.hit_time_limit
@@ -193,12 +241,11 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
     result.seconds = SecondsSince(start);
     return result;
   }
-  if (options.time_limit_s > 0.0) {
-    esta.deadline = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit_s));
-  }
+  if (options.time_limit_s > 0.0) esta.deadline = after(options.time_limit_s);
   result.found = true;
   result.schedule = current.EarliestSchedule();
   result.first_makespan = result.schedule.makespan;
+  result.first_chained = chained;
   result.seconds_to_best = SecondsSince(start);
 
   // From here on the horizon follows the best makespan plus a margin: slacks then
@@ -223,7 +270,7 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
     ++result.iterations;
     if (options.restart_after > 0 && fails > 0 && fails % options.restart_after == 0) {
       // A restart (IflatOptions::restart_after): from no solver precedence, randomized.
-      current = empty;
+      current = *empty;
       ROVERLOOP_CHECK(current.TightenHorizon(deadline(result.schedule.makespan)));
       pass = RunEsta(current, restart_esta, &prng);
     } else {

@@ -12,6 +12,18 @@
 
 namespace roverloop::core {
 
+/// How SolveIflat makes its first schedule.
+enum class FirstSolution {
+  /// ESTA's first pass, then randomized passes if it dead-ends.
+  kEsta,
+  /// A serial schedule chained into a partial order (core/chaining.h); ESTA when the
+  /// serial schedule fails (e.g. on maximum time lags).
+  kChaining,
+  /// ESTA, and chaining when its first pass stops at `esta_share` of the first
+  /// schedule's time limit or at `first_pass_max_steps` precedences.
+  kEstaThenChaining,
+};
+
 struct IflatOptions {
   /// Seed of the run: relaxations draw from Prng(Prng::DeriveSeed(seed, 1)).
   uint64_t seed = 1;
@@ -47,6 +59,11 @@ struct IflatOptions {
   /// that does not finish within it ends the solve with no schedule and
   /// SolveResult::hit_time_limit.
   double first_solution_time_limit_s = 0.0;
+  FirstSolution first_solution = FirstSolution::kEsta;
+  /// kEstaThenChaining: the share of the first schedule's limit ESTA's first pass gets,
+  /// and a deterministic cap on its precedences (0: none but EstaOptions::max_steps).
+  double esta_share = 0.5;
+  int64_t first_pass_max_steps = 0;
   /// Stop as soon as the makespan reaches this value (e.g. a known lower bound).
   Time target_makespan = 0;
   /// After the first schedule, the horizon is (1 + margin) x the best makespan.
@@ -61,8 +78,10 @@ struct SolveResult {
   /// True when a schedule satisfying every constraint was found.
   bool found = false;
   Schedule schedule;
-  /// The makespan of the first schedule (one ESTA pass), for comparison.
+  /// The makespan of the first schedule (one ESTA pass, or chaining), for comparison.
   Time first_makespan = 0;
+  /// True when the first schedule came from chaining (IflatOptions::first_solution).
+  bool first_chained = false;
   /// A lower bound on the makespan (CalcMakespanLowerBound).
   Time lower_bound = 0;
   int64_t iterations = 0;

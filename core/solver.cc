@@ -7,6 +7,13 @@
 
 namespace roverloop::core {
 
+int64_t CalcLargestResource(const Model& model) {
+  size_t largest = 0;
+  for (const UnaryResource& r : model.unary_resources) largest = std::max(largest, r.activities.size());
+  for (const CumulativeResource& r : model.cumulative_resources) largest = std::max(largest, r.uses.size());
+  return static_cast<int64_t>(largest);
+}
+
 SolveResult Solve(const Model& model, const SolverOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const bool local_search = options.local_search && IsSequencingModel(model);
@@ -15,6 +22,19 @@ SolveResult Solve(const Model& model, const SolverOptions& options) {
   const bool robot = std::any_of(model.reservoirs.begin(), model.reservoirs.end(),
                                  [](const Reservoir& r) { return r.transition_resource >= 0; });
   if (robot && iflat.restart_after == 0) iflat.restart_after = options.robot_restart_after;
+  if (options.chaining_above > 0 && CalcLargestResource(model) > options.chaining_above) {
+    iflat.first_solution = FirstSolution::kChaining;
+    iflat.restart_after = 0;
+    // On a robot model of thousands of arm activities one IFLAT retraction takes
+    // seconds (TemporalNetwork::RecomputeAll sweeps again downstream of every zero-lag
+    // tie whose point ids run backward, and the arm chain is full of them), so IFLAT
+    // could not stop within the limit: the chained schedule is the answer.
+    if (robot) iflat.max_iterations = 0;
+  } else {
+    iflat.first_solution = FirstSolution::kEstaThenChaining;
+    iflat.esta_share = options.esta_share;
+    iflat.first_pass_max_steps = options.first_pass_max_steps;
+  }
   iflat.time_limit_s = options.time_limit_s * (local_search ? options.iflat_share : 1.0);
   // The first schedule may use the whole limit: without it there is nothing to improve.
   iflat.first_solution_time_limit_s = options.time_limit_s;

@@ -27,6 +27,16 @@ struct SolverOptions {
   /// 4.09% (worst 10.0%, 36.7%, 28.4%) without restarts to 0.38%, 0.34% and 0.64% (worst
   /// 10.0%, 5.2%, 11.4%).
   int64_t robot_restart_after = 20;
+  /// The first schedule (IflatOptions::first_solution). A model with a resource of more
+  /// than `chaining_above` activities (uses, for a cumulative one) starts from a serial
+  /// schedule chained into a partial order (core/chaining.h), with no IFLAT restarts
+  /// (each would be an ESTA pass from scratch), and on robot models no IFLAT at all
+  /// (see solver.cc); the others start from ESTA, and from
+  /// chaining when ESTA's first pass stops at `esta_share` of the time limit or at
+  /// `first_pass_max_steps` precedences (0: no such cap). 0: chaining never by size.
+  int64_t chaining_above = 1000;
+  double esta_share = 0.5;
+  int64_t first_pass_max_steps = 0;
   /// Run the tabu search after IFLAT on sequencing models.
   bool local_search = true;
   /// The tabu search's deterministic limits.
@@ -37,5 +47,8 @@ struct SolverOptions {
 /// Solves `model` for minimum makespan. SolveResult::iterations counts IFLAT
 /// iterations; `local_search_iterations` the tabu search's moves.
 SolveResult Solve(const Model& model, const SolverOptions& options);
+
+/// The most activities on one unary resource, or uses on one cumulative resource.
+int64_t CalcLargestResource(const Model& model);
 
 }  // namespace roverloop::core

@@ -76,17 +76,30 @@ class ScheduleChecker {
       const std::string constraint = "unary '" + r.name + "'";
       if (!ActivitiesExist(constraint, r.activities)) continue;
       const size_t n = r.activities.size();
-      // Every pair: no two activities overlap.
-      for (size_t i = 0; i < n; ++i) {
-        for (size_t j = i + 1; j < n; ++j) {
-          ActivityId x = r.activities[i];
-          ActivityId y = r.activities[j];
-          if (std::make_pair(Start(y), y) < std::make_pair(Start(x), x)) std::swap(x, y);
-          if (Overlap(x, y)) {
-            Add(constraint, constraint + ": " + Name(x) + " " + Interval(x) + " overlaps " +
-                                Name(y) + " " + Interval(y));
+      // Every pair that overlaps, found from each activity in order of start among the
+      // ones that start before it ends (O(n log n) plus the overlaps, not all n^2
+      // pairs), reported in list order of the pair as an all-pairs loop would.
+      std::vector<size_t> by_start(n);
+      std::iota(by_start.begin(), by_start.end(), size_t{0});
+      std::sort(by_start.begin(), by_start.end(), [&](size_t i, size_t j) {
+        return std::make_pair(Start(r.activities[i]), i) < std::make_pair(Start(r.activities[j]), j);
+      });
+      std::vector<std::pair<size_t, size_t>> overlapping;
+      for (size_t k = 0; k < n; ++k) {
+        const ActivityId x = r.activities[by_start[k]];
+        for (size_t l = k + 1; l < n && Start(r.activities[by_start[l]]) < End(x); ++l) {
+          if (Overlap(x, r.activities[by_start[l]])) {
+            overlapping.push_back(std::minmax(by_start[k], by_start[l]));
           }
         }
+      }
+      std::sort(overlapping.begin(), overlapping.end());
+      for (const auto& [i, j] : overlapping) {
+        ActivityId x = r.activities[i];
+        ActivityId y = r.activities[j];
+        if (std::make_pair(Start(y), y) < std::make_pair(Start(x), x)) std::swap(x, y);
+        Add(constraint, constraint + ": " + Name(x) + " " + Interval(x) + " overlaps " + Name(y) + " " +
+                            Interval(y));
       }
       if (r.has_setups() && SetupsWellFormed(constraint, r)) CheckSetups(constraint, r);
     }
@@ -105,27 +118,32 @@ class ScheduleChecker {
         }
       }
       if (!ok) continue;
-      // The level only rises where a use begins: check it at every such time.
-      std::vector<Time> begins;
-      for (const ResourceUse& use : r.uses) {
-        if (TimeOf(use.from) < TimeOf(use.to)) begins.push_back(TimeOf(use.from));
+      // The level only rises where a use begins: check it at every such time, by a
+      // sweep over the uses in order of their begins and of their ends.
+      std::vector<size_t> begins, ends;
+      for (size_t u = 0; u < r.uses.size(); ++u) {
+        if (TimeOf(r.uses[u].from) < TimeOf(r.uses[u].to)) {
+          begins.push_back(u);
+          ends.push_back(u);
+        }
       }
-      std::sort(begins.begin(), begins.end());
-      begins.erase(std::unique(begins.begin(), begins.end()), begins.end());
-      for (Time t : begins) {
-        int64_t demand = 0;
+      std::sort(begins.begin(), begins.end(),
+                [&](size_t a, size_t b) { return TimeOf(r.uses[a].from) < TimeOf(r.uses[b].from); });
+      std::sort(ends.begin(), ends.end(),
+                [&](size_t a, size_t b) { return TimeOf(r.uses[a].to) < TimeOf(r.uses[b].to); });
+      int64_t demand = 0;
+      size_t ended = 0;
+      for (size_t k = 0; k < begins.size();) {
+        const Time t = TimeOf(r.uses[begins[k]].from);
+        for (; k < begins.size() && TimeOf(r.uses[begins[k]].from) == t; ++k) demand += r.uses[begins[k]].amount;
+        for (; ended < ends.size() && TimeOf(r.uses[ends[ended]].to) <= t; ++ended) demand -= r.uses[ends[ended]].amount;
+        if (demand <= r.capacity) continue;
         std::string holders;
         for (const ResourceUse& use : r.uses) {
-          if (TimeOf(use.from) <= t && t < TimeOf(use.to)) {
-            demand += use.amount;
-            holders += (holders.empty() ? "" : ", ") + UseName(use);
-          }
+          if (TimeOf(use.from) <= t && t < TimeOf(use.to)) holders += (holders.empty() ? "" : ", ") + UseName(use);
         }
-        if (demand > r.capacity) {
-          Add(constraint, constraint + " at t=" + std::to_string(t) + ": demand " +
-                              std::to_string(demand) + " > capacity " + std::to_string(r.capacity) +
-                              " (" + holders + ")");
-        }
+        Add(constraint, constraint + " at t=" + std::to_string(t) + ": demand " + std::to_string(demand) +
+                            " > capacity " + std::to_string(r.capacity) + " (" + holders + ")");
       }
     }
   }

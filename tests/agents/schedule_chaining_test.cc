@@ -1,7 +1,7 @@
-// Chaining (agents/schedule_chaining.h): the precedences recovered from a schedule hold
+// Chaining (core/chaining.h, MakeChainPrecedences): the precedences recovered from a schedule hold
 // on it and, posted, leave no unary or cumulative conflict.
 
-#include "agents/schedule_chaining.h"
+#include "core/chaining.h"
 
 #include <gtest/gtest.h>
 
@@ -19,7 +19,7 @@ TEST(ScheduleChainingTest, ChainsHoldOnTheScheduleAndOrderTheArm) {
   const RockMission m;
   const core::SolveResult solved = core::Solve(m.robot.model, core::SolverOptions());
   ASSERT_TRUE(solved.found);
-  const std::vector<core::Precedence> chains = MakeChainPrecedences(m.robot.model, solved.schedule);
+  const std::vector<core::Precedence> chains = core::MakeChainPrecedences(m.robot.model, solved.schedule);
   auto time_of = [&](core::PointId p) {
     const core::ActivityId a = core::ActivityOf(p);
     return solved.schedule.start[static_cast<size_t>(a)] +
@@ -58,7 +58,7 @@ TEST(ScheduleChainingTest, AHandModelOfOneUnaryAndOneCumulativeResource) {
       {"k", 1, {{core::StartOf(b), core::EndOf(b), 1, ""}, {core::StartOf(c), core::EndOf(c), 1, ""}}});
   core::Schedule schedule;
   schedule.start = {5, 0, 2};  // b [0, 2), c [2, 6), a [5, 8)
-  const std::vector<core::Precedence> chains = MakeChainPrecedences(model, schedule);
+  const std::vector<core::Precedence> chains = core::MakeChainPrecedences(model, schedule);
   bool b_then_a = false, b_then_c = false;
   for (const core::Precedence& p : chains) {
     b_then_a |= p.from == core::EndOf(b) && p.to == core::StartOf(a) && p.lag == 2;
