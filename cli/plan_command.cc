@@ -23,6 +23,10 @@
 namespace roverloop::cli {
 namespace {
 
+// Seconds per activity that the report after a solve takes (measured on a generated
+// 10,000-job scenario: about 1.4 s for 70,000 activities).
+constexpr double kReportSecondsPerActivity = 2e-5;
+
 struct PlanFlags {
   std::string path;
   std::optional<uint64_t> seed;
@@ -127,7 +131,11 @@ int RunPlan(const PlanFlags& flags) {
   const std::optional<double> remaining = RemainingTimeLimit(flags.time_limit_s, spent);
   core::SolveResult result;
   if (remaining) {
-    options.time_limit_s = *remaining;
+    // What follows the solve (the bound, the validator, the printed schedule) takes
+    // about kReportSecondsPerActivity per activity (1.4 s for 10,000 jobs): the solve
+    // gets the rest, and at least half of what is left.
+    const double report_s = kReportSecondsPerActivity * static_cast<double>(robot->model.activities.size());
+    options.time_limit_s = *remaining > 0.0 ? std::max(*remaining / 2, *remaining - report_s) : 0.0;
     options.iflat.max_fail = flags.max_fail;
     options.chaining_above = flags.chaining_above;
     result = core::Solve(robot->model, options);

@@ -674,8 +674,11 @@ bool PostPinned(PartialOrderSchedule& pos, const std::vector<Time>& start, const
 
 }  // namespace
 
-Status ChainSchedule(const Schedule& schedule, PartialOrderSchedule& pos, double horizon_margin) {
+Status ChainSchedule(const Schedule& schedule, PartialOrderSchedule& pos, double horizon_margin,
+                     Clock::time_point deadline) {
   const Model& model = pos.model();
+  auto late = [&] { return deadline != Clock::time_point::max() && Clock::now() >= deadline; };
+  const Status no_time = Status::Error("the time limit passed while the serial schedule was chained");
   const Time makespan = CalcMakespan(model, schedule.start);
   if (makespan > pos.network().horizon()) {
     return Status::Error("the serial schedule ends at " + std::to_string(makespan) + ", past the horizon " +
@@ -684,9 +687,11 @@ Status ChainSchedule(const Schedule& schedule, PartialOrderSchedule& pos, double
   // Lowered with the chains: the earliest starts end by `makespan`.
   const Time horizon =
       horizon_margin >= 0.0 ? makespan + static_cast<Time>(horizon_margin * static_cast<double>(makespan)) : 0;
+  if (late()) return no_time;
   if (!PostPinned(pos, schedule.start, MakeChainPrecedences(model, schedule), horizon)) {
     return Status::Error("the chains of the serial schedule are inconsistent with the model's constraints");
   }
+  if (late()) return no_time;
   bool below = false;
   if (!model.reservoirs.empty()) {
     const Schedule earliest = pos.EarliestSchedule();
@@ -732,6 +737,7 @@ Status ChainSchedule(const Schedule& schedule, PartialOrderSchedule& pos, double
           previous_time = e.time;
         }
       }
+      if (late()) return no_time;
       if (!PostPinned(pos, schedule.start, waits, 0)) {
         return Status::Error("the recharge waits of the serial schedule are inconsistent with the model's constraints");
       }

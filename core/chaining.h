@@ -71,7 +71,9 @@ std::vector<Precedence> MakeChainPrecedences(const Model& model, const Schedule&
 /// lowered to `schedule`'s makespan times (1 + margin), as IFLAT does after a first
 /// schedule. Linear in the network's size (every bound moves once; see Pin in
 /// chaining.cc). Error when `schedule` ends past the horizon or does not satisfy the
-/// model (its precedences cannot be posted).
-Status ChainSchedule(const Schedule& schedule, PartialOrderSchedule& pos, double horizon_margin = -1.0);
+/// model (its precedences cannot be posted), or when `deadline` passes (checked between
+/// its steps; `pos` may then hold some of the chains).
+Status ChainSchedule(const Schedule& schedule, PartialOrderSchedule& pos, double horizon_margin = -1.0,
+                     std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max());
 
 }  // namespace roverloop::core

@@ -153,8 +153,22 @@ Time CalcMakespanLowerBound(const PartialOrderSchedule& pos) {
 SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
   const Clock::time_point start = Clock::now();
   SolveResult result;
-  StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(model);
+  const double first_limit_s =
+      options.first_solution_time_limit_s > 0.0 ? options.first_solution_time_limit_s : options.time_limit_s;
+  auto after = [&](double seconds) {
+    return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  };
+  // Past the limit while building (a large model): no schedule within it.
+  auto no_time = [&] {
+    result.hit_time_limit = true;
+    result.message = "no schedule within the time limit of " + FormatSeconds(first_limit_s) + " s: raise the time limit";
+    result.seconds = SecondsSince(start);
+    return result;
+  };
+  StatusOr<PartialOrderSchedule> made =
+      PartialOrderSchedule::Make(model, first_limit_s > 0.0 ? after(first_limit_s) : Clock::time_point::max());
   if (!made.ok()) {
+    if (first_limit_s > 0.0 && SecondsSince(start) >= first_limit_s) return no_time();
     result.message = made.status().message();
     return result;
   }
@@ -180,25 +194,15 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
 
   // Every pass stops at the time limit too, the first one included: on a large
   // problem one pass may take longer than the whole limit.
-  const double first_limit_s =
-      options.first_solution_time_limit_s > 0.0 ? options.first_solution_time_limit_s : options.time_limit_s;
-  auto after = [&](double seconds) {
-    return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
-  };
   EstaOptions esta = options.esta;
   if (first_limit_s > 0.0) esta.deadline = after(first_limit_s);
-  if (first_limit_s > 0.0 && SecondsSince(start) >= first_limit_s) {
-    result.hit_time_limit = true;
-    result.message = "no schedule within the time limit of " + FormatSeconds(first_limit_s) + " s: raise the time limit";
-    result.seconds = SecondsSince(start);
-    return result;
-  }
+  if (first_limit_s > 0.0 && SecondsSince(start) >= first_limit_s) return no_time();
   // A serial schedule chained into a partial order (core/chaining.h).
   auto chain = [&] {
     ChainingOptions chaining;
     chaining.deadline = esta.deadline;
     StatusOr<Schedule> serial = MakeSerialSchedule(model, chaining);
-    if (serial.ok() && ChainSchedule(*serial, current, options.horizon_margin).ok()) return true;
+    if (serial.ok() && ChainSchedule(*serial, current, options.horizon_margin, chaining.deadline).ok()) return true;
     reset();
     return false;
   };

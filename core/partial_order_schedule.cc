@@ -6,7 +6,8 @@
 
 namespace roverloop::core {
 
-StatusOr<PartialOrderSchedule> PartialOrderSchedule::Make(const Model& model) {
+StatusOr<PartialOrderSchedule> PartialOrderSchedule::Make(const Model& model,
+                                                          std::chrono::steady_clock::time_point deadline) {
   for (const CumulativeResource& r : model.cumulative_resources) {
     for (const ResourceUse& use : r.uses) {
       if (use.amount > r.capacity) {
@@ -17,7 +18,9 @@ StatusOr<PartialOrderSchedule> PartialOrderSchedule::Make(const Model& model) {
     }
   }
   bool consistent = false;
-  TemporalNetwork network = MakeTemporalNetwork(model, &consistent);
+  bool timed_out = false;
+  TemporalNetwork network = MakeTemporalNetwork(model, &consistent, deadline, &timed_out);
+  if (timed_out) return Status::Error("the time limit passed while the temporal network of '" + model.name + "' was built");
   if (!consistent) {
     return Status::Error("the temporal constraints of '" + model.name +
                          "' are inconsistent within the horizon " +

@@ -3,6 +3,7 @@
 /// of a Model plus the precedences the solver has posted on top of it, which can be
 /// retracted (IFLAT) without touching the problem's own constraints.
 
+#include <chrono>
 #include <span>
 #include <vector>
 
@@ -23,8 +24,11 @@ struct Precedence {
 class PartialOrderSchedule {
  public:
   /// The network of `model` with no solver precedence. Error when the model's own
-  /// temporal constraints are inconsistent within its horizon.
-  static StatusOr<PartialOrderSchedule> Make(const Model& model);
+  /// temporal constraints are inconsistent within its horizon, or when `deadline`
+  /// passes while the network is built (MakeTemporalNetwork).
+  static StatusOr<PartialOrderSchedule> Make(const Model& model,
+                                             std::chrono::steady_clock::time_point deadline =
+                                                 std::chrono::steady_clock::time_point::max());
 
   const Model& model() const { return *model_; }
   const TemporalNetwork& network() const { return network_; }

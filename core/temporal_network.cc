@@ -411,28 +411,39 @@ void TemporalNetwork::Enqueue(PointId p) {
   ++ring_size_;
 }
 
-TemporalNetwork MakeTemporalNetwork(const Model& model, bool* consistent) {
+TemporalNetwork MakeTemporalNetwork(const Model& model, bool* consistent,
+                                    std::chrono::steady_clock::time_point deadline, bool* timed_out) {
   TemporalNetwork network(CalcHorizon(model));
   bool ok = true;
-  for (size_t a = 0; a < model.activities.size(); ++a) {
+  bool late = false;
+  size_t count = 0;
+  auto in_time = [&] {
+    if ((++count & 4095) == 0 && deadline != std::chrono::steady_clock::time_point::max() &&
+        std::chrono::steady_clock::now() >= deadline) {
+      late = true;
+    }
+    return !late;
+  };
+  for (size_t a = 0; a < model.activities.size() && !late; ++a) {
     const PointId s = network.AddPoint();
     const PointId e = network.AddPoint();
     ROVERLOOP_CHECK(s == StartOf(static_cast<ActivityId>(a)) && e == EndOf(static_cast<ActivityId>(a)));
     const Time d = model.activities[a].duration;
-    ok = ok && network.PostInterval(s, e, d, d);
+    ok = ok && in_time() && network.PostInterval(s, e, d, d);
   }
   for (const TemporalConstraint& c : model.constraints) {
-    if (!ok) break;
+    if (!ok || !in_time()) break;
     ok = network.PostInterval(c.from, c.to, c.lo, c.hi);
   }
   for (const UnaryResource& r : model.unary_resources) {
-    if (!ok || r.initial_setup.empty() || !r.has_setups()) continue;
-    for (size_t i = 0; i < r.activities.size() && ok; ++i) {
+    if (!ok || late || r.initial_setup.empty() || !r.has_setups()) continue;
+    for (size_t i = 0; i < r.activities.size() && ok && in_time(); ++i) {
       ok = network.PostInterval(kOrigin, StartOf(r.activities[i]),
                                 r.initial_setup[static_cast<size_t>(r.setup_class[i])], kNoBound);
     }
   }
-  if (consistent != nullptr) *consistent = ok;
+  if (consistent != nullptr) *consistent = ok && !late;
+  if (timed_out != nullptr) *timed_out = late;
   return network;
 }
 

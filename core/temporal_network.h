@@ -5,6 +5,7 @@
 /// distance from the point to the origin, negated) and its latest time ub (the
 /// distance from the origin), kept up to date as constraints are posted.
 
+#include <chrono>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -147,7 +148,12 @@ class TemporalNetwork {
 
 /// Builds the network of `model`: the origin, the two points of every activity in
 /// order (see StartOf/EndOf), each duration, and every temporal constraint. Returns
-/// false in `*consistent` when the model's own constraints are inconsistent.
-TemporalNetwork MakeTemporalNetwork(const Model& model, bool* consistent);
+/// false in `*consistent` when the model's own constraints are inconsistent. Past
+/// `deadline` (checked every 4096 activities and constraints) it stops early, with
+/// `*consistent` false and `*timed_out` (when given) true.
+TemporalNetwork MakeTemporalNetwork(const Model& model, bool* consistent,
+                                    std::chrono::steady_clock::time_point deadline =
+                                        std::chrono::steady_clock::time_point::max(),
+                                    bool* timed_out = nullptr);
 
 }  // namespace roverloop::core
