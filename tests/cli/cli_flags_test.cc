@@ -45,6 +45,8 @@ const std::vector<BadFlagCase> kCases = {
     {{"solve", "{jsp}", "--format", "jsp", "--seed", "-3"}, "roverloop solve: --seed: '-3': " + kRange + "[0, 18446744073709551615]"},
     {{"solve", "{jsp}", "--format", "jsp", "--max-fail", "x"}, "roverloop solve: --max-fail: 'x': must be a whole number >= 1"},
     {{"solve", "{jsp}", "--format", "jsp", "--vehicles", "0"}, "roverloop solve: --vehicles: '0': " + kRange + "[1, 100]"},
+    {{"solve", "{jsp}", "--format", "jsp", "--chaining-above", "-1"},
+     "roverloop solve: --chaining-above: '-1': must be a whole number >= 0"},
     {{"solve", "{jsp}", "--format", "jsp", "--vehicles", "2"},
      "roverloop solve: --vehicles and --fms-makespan apply to --format fms only (the format is jsp)"},
     {{"solve", "{jsp}", "--format", "fms", "--fms-makespan", "never"},
