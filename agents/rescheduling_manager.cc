@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "agents/schedule_chaining.h"
+#include "core/chaining.h"
 #include "core/esta.h"
 #include "core/random.h"
 #include "core/reservoir.h"
@@ -27,7 +27,7 @@ std::vector<Time> DurationsOf(const core::Model& model) {
 // recharge waits that keep the battery at its floor in the order the chains fix (all
 // necessary in that order, so ESTA would post them again one step at a time).
 std::vector<core::Precedence> MakeKeptOrderings(const core::Model& model, const core::Schedule& schedule) {
-  std::vector<core::Precedence> kept = MakeChainPrecedences(model, schedule);
+  std::vector<core::Precedence> kept = core::MakeChainPrecedences(model, schedule);
   const std::vector<core::Precedence> waits = core::MakeReservoirPrecedences(model, schedule);
   kept.insert(kept.end(), waits.begin(), waits.end());
   return kept;
@@ -55,6 +55,8 @@ core::Status ReschedulingManager::Plan(const core::Model& model, const core::Sch
   solver.local_search = false;
   solver.iflat.max_fail = options_.plan_max_fail;
   solver.iflat.max_iterations = options_.plan_max_iterations;
+  solver.chaining_above = options_.plan_chaining_above;
+  solver.first_pass_max_steps = options_.plan_first_pass_max_steps;
   // Without IFLAT's restarts for now: with them the plans change and two fleet tests
   // fail (an executed facility overlap after a collision's repair, central above
   // round-robin on one seed); the lead decides at the merge.
