@@ -149,6 +149,10 @@ struct CumulativeSweep {
     peaks.push_back({time, next, ended, demand, static_cast<int>(members.size()), set, set});
     members.insert(members.end(), peak.begin(), peak.end());
   }
+  std::span<const int> Set(int m) const {
+    const size_t first = static_cast<size_t>(mcs_begin[static_cast<size_t>(m)]);
+    return std::span<const int>(mcs_members).subspan(first, static_cast<size_t>(mcs_begin[static_cast<size_t>(m) + 1]) - first);
+  }
   void AddSet(const std::vector<int>& mcs) {
     mcs_members.insert(mcs_members.end(), mcs.begin(), mcs.end());
     mcs_begin.push_back(static_cast<int>(mcs_members.size()));
@@ -814,9 +818,7 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
     }
     for (const CumulativeSweep::Peak& p : sweep->peaks) {
       for (int m = p.mcs; m < p.mcs_end; ++m) {
-        emit(std::span<const int>(sweep->mcs_members).subspan(
-            static_cast<size_t>(sweep->mcs_begin[static_cast<size_t>(m)]),
-            static_cast<size_t>(sweep->mcs_begin[static_cast<size_t>(m) + 1] - sweep->mcs_begin[static_cast<size_t>(m)])));
+        emit(sweep->Set(m));
         if (out.settled()) return;
       }
     }
@@ -859,7 +861,7 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
     for (size_t x = 0; x < peak.size(); ++x) last_position[static_cast<size_t>(peak[x])] = static_cast<int>(x);
     // The peak's sets, all sampled before any is ranked, so that the sweep can keep them.
     if (sweep != nullptr) sweep->Open(t, k + 1, ended, demand, peak);
-    auto& sets = scratch.peak_sets;
+    auto& sets = scratch.peak_sets;  // without a sweep to keep them
     auto& set_begin = scratch.peak_set_begin;
     sets.clear();
     set_begin.assign(1, 0);
@@ -880,11 +882,22 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
         if (sum <= r.capacity) break;
         any = true;
         if (repeated) continue;
-        sets.insert(sets.end(), mcs.begin(), mcs.end());
-        set_begin.push_back(static_cast<int>(sets.size()));
-        if (sweep != nullptr) sweep->AddSet(mcs);
+        if (sweep != nullptr) {
+          sweep->AddSet(mcs);
+        } else {
+          sets.insert(sets.end(), mcs.begin(), mcs.end());
+          set_begin.push_back(static_cast<int>(sets.size()));
+        }
       }
       if (!any) break;
+    }
+    if (sweep != nullptr) {
+      const CumulativeSweep::Peak& p = sweep->peaks.back();
+      for (int m = p.mcs; m < p.mcs_end; ++m) {
+        emit(sweep->Set(m));
+        if (out.settled()) return;
+      }
+      continue;
     }
     for (size_t m = 0; m + 1 < set_begin.size(); ++m) {
       emit(std::span<const int>(sets).subspan(static_cast<size_t>(set_begin[m]),
