@@ -223,6 +223,7 @@ proto::Envelope AgentSession::PlanReplyOf() {
   reply->set_ok(true);
   published_ = CalcReservations();
   if (agent_ == nullptr) return answer;
+  if (problem_->rovers.size() > 1) agent_->MarkPublished();
   reply->set_makespan(offset_ + agent_->planned_makespan());
   for (const ActivityExecution& a : agent_->report().activities) {
     proto::PlannedActivity* planned = reply->add_activities();
@@ -346,6 +347,7 @@ proto::Envelope AgentSession::Cycle(const proto::Observation& observation) {
     };
     if (!std::equal(now.begin(), now.end(), published_.begin(), published_.end(), same)) {
       published_ = std::move(now);
+      agent_->MarkPublished();
       proto::ReservationUpdate* update = reply->mutable_reservations();
       for (const proto::FacilityReservation& r : published_) *update->add_reservations() = r;
     }

@@ -276,6 +276,8 @@ void ExecutionMonitor::MoveReservation(size_t ghost, Time from, Time to, std::st
   g.name = std::move(name);
 }
 
+void ExecutionMonitor::SetPublishedArrivals(std::vector<Time> from) { published_arrivals_ = std::move(from); }
+
 void ExecutionMonitor::SplitEnergyGhost(size_t ghost, int64_t deficit, Time recharged) {
   GhostActivity& g = ghosts_[ghost];
   if (g.kind != GhostActivity::Kind::kEnergy || deficit <= 0) return;
@@ -424,6 +426,15 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
       }
       const Time wait = facts_[static_cast<size_t>(chain[k])].wait;
       model.AddConstraint(core::EndOf(chain[k - 1]), core::StartOf(chain[k]), wait, wait);
+    }
+  }
+  // An item does not reach a facility before the arrival this rover published there.
+  for (const std::vector<ActivityId>& chain : robot.job_activities) {
+    for (size_t k = 1; k < chain.size(); ++k) {
+      const size_t process = static_cast<size_t>(chain[k]);
+      const size_t unload = static_cast<size_t>(chain[k - 1]);
+      if (process >= published_arrivals_.size() || published_arrivals_[process] < 0 || facts_[unload].started) continue;
+      model.AddPrecedence(core::kOrigin, core::EndOf(chain[k - 1]), published_arrivals_[process]);
     }
   }
 

@@ -23,6 +23,8 @@
 ///    (its pauses and overrun included), is stale and not held; one that a breakdown
 ///    or another reservation pushes onto such a process starts as it ends (that item
 ///    is at the facility);
+///  - once a fleet rover has published its reservations, none of its items reaches a
+///    facility before the arrival published there (SetPublishedArrivals);
 ///  - a capacity loss is a ghost use of the rover's carrying capacity over [t1, t2);
 ///  - an energy loss (or a sensed battery below the predicted level) is a ghost
 ///    consumption of the battery at a zero-length ghost activity fixed at its time;
@@ -117,6 +119,15 @@ class ExecutionMonitor {
   /// withdrawn) and renames it.
   void MoveReservation(size_t ghost, core::Time from, core::Time to, std::string name);
 
+  /// This rover's facility reservations as it last published them (DESIGN.md, "Shared
+  /// facilities"): `from[a]`, for process `a`, is the published arrival of its item at
+  /// its facility (the end of the unload that brings it; -1: none). From then on that
+  /// unload, until it starts, does not end before: the rovers that hold this rover's
+  /// reservations planned around them, so the time before may be theirs. (A rover told
+  /// to hold fewer reservations, after another yielded to it, otherwise slid its items
+  /// into the time the yielder's repair had moved to, which a yield does not publish.)
+  void SetPublishedArrivals(std::vector<core::Time> from);
+
   /// Splits energy ghost `ghost` (an index into ghosts()): `deficit` (0 < deficit <=
   /// amount) of it is consumed at `recharged` (>= its time) instead, and no arm
   /// activity starts before `recharged`. The agent calls it when the loss takes the
@@ -145,6 +156,8 @@ class ExecutionMonitor {
   std::string rover_name_;
   std::vector<ActivityFacts> facts_;
   std::vector<GhostActivity> ghosts_;
+  /// Per activity, the published arrival (SetPublishedArrivals), or empty.
+  std::vector<core::Time> published_arrivals_;
   int64_t unmatched_reports_ = 0;
 };
 

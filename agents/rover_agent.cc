@@ -122,27 +122,44 @@ bool RoverAgent::HoldReservations(const std::vector<proto::FacilityReservation>&
   return true;
 }
 
+std::vector<std::pair<core::ActivityId, core::ActivityId>> RoverAgent::FacilityVisits() const {
+  std::vector<std::pair<core::ActivityId, core::ActivityId>> out;
+  for (const std::vector<core::ActivityId>& chain : robot_.job_activities) {
+    for (size_t k = 1; k < chain.size(); ++k) {
+      const core::RobotActivity& info = robot_.activities[static_cast<size_t>(chain[k])];
+      if (info.kind == core::RobotActivityKind::kProcess && info.facility >= 0) out.emplace_back(chain[k - 1], chain[k]);
+    }
+  }
+  return out;
+}
+
 std::vector<proto::FacilityReservation> RoverAgent::CalcReservations() const {
   std::vector<proto::FacilityReservation> out;
   if (!planned_) return out;
   const core::Schedule& current = schedule();
-  for (const std::vector<core::ActivityId>& chain : robot_.job_activities) {
-    for (size_t k = 1; k < chain.size(); ++k) {
-      const core::RobotActivity& info = robot_.activities[static_cast<size_t>(chain[k])];
-      if (info.kind != core::RobotActivityKind::kProcess || info.facility < 0) continue;
-      const size_t unload = static_cast<size_t>(chain[k - 1]);
-      const size_t process = static_cast<size_t>(chain[k]);
-      const proto::ActivityRef ref = catalog_->RefOf(chain[k]);
-      proto::FacilityReservation& r = out.emplace_back();
-      r.set_facility(problem_.facilities[static_cast<size_t>(info.facility)].name);
-      r.set_rover(rover_name_);
-      r.set_job(ref.job());
-      r.set_operation(ref.index());
-      r.set_from(current.start[unload] + model_.activities[unload].duration);
-      r.set_to(current.start[process] + model_.activities[process].duration);
-    }
+  for (const auto& [unload, process] : FacilityVisits()) {
+    const core::RobotActivity& info = robot_.activities[static_cast<size_t>(process)];
+    const proto::ActivityRef ref = catalog_->RefOf(process);
+    proto::FacilityReservation& r = out.emplace_back();
+    r.set_facility(problem_.facilities[static_cast<size_t>(info.facility)].name);
+    r.set_rover(rover_name_);
+    r.set_job(ref.job());
+    r.set_operation(ref.index());
+    r.set_from(current.start[static_cast<size_t>(unload)] + model_.activities[static_cast<size_t>(unload)].duration);
+    r.set_to(current.start[static_cast<size_t>(process)] + model_.activities[static_cast<size_t>(process)].duration);
   }
   return out;
+}
+
+void RoverAgent::MarkPublished() {
+  if (!planned_) return;
+  const core::Schedule& current = schedule();
+  std::vector<Time> arrivals(static_cast<size_t>(catalog_->num_activities()), -1);
+  for (const auto& [unload, process] : FacilityVisits()) {
+    arrivals[static_cast<size_t>(process)] =
+        current.start[static_cast<size_t>(unload)] + model_.activities[static_cast<size_t>(unload)].duration;
+  }
+  monitor_->SetPublishedArrivals(std::move(arrivals));
 }
 
 core::Status RoverAgent::Plan(const std::vector<proto::PlannedActivity>& hint) {

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "agents/activity_catalog.h"
@@ -71,6 +72,11 @@ class RoverAgent {
   /// the end of the unload that brings the item to the end of the process (the time
   /// the item holds the facility), in activity order.
   std::vector<proto::FacilityReservation> CalcReservations() const;
+
+  /// The reservations of CalcReservations() have just been published to the other
+  /// rovers: from now on none of this rover's items reaches its facility before the
+  /// arrival published there (ExecutionMonitor::SetPublishedArrivals).
+  void MarkPublished();
 
   /// One execution cycle at `observation.time()`: sense (the reservations it carries
   /// too, see HoldReservations), repair if needed, act. Returns
@@ -136,6 +142,9 @@ class RoverAgent {
   /// level below the floor (ExecutionMonitor::SplitEnergyGhost).
   void BoundEnergyGhosts(size_t first, core::Time now);
   void Fail(core::Time now, const std::string& why);
+  /// Per process on a facility, in activity order: (the unload that brings its item,
+  /// the process).
+  std::vector<std::pair<core::ActivityId, core::ActivityId>> FacilityVisits() const;
   void UpdateActuals();
 
   AgentOptions options_;
