@@ -44,10 +44,6 @@ core::Status ReschedulingManager::Plan(const core::Model& model, const core::Sch
   solver.local_search = false;
   solver.iflat.max_fail = options_.plan_max_fail;
   solver.iflat.max_iterations = options_.plan_max_iterations;
-  // Without IFLAT's restarts for now: with them the plans change and two fleet tests
-  // fail (an executed facility overlap after a collision's repair, central above
-  // round-robin on one seed); the lead decides at the merge.
-  solver.robot_restart_after = 0;
   const core::SolveResult result = core::Solve(model, solver);
   durations_ = DurationsOf(model);
   const bool take_hint = hint != nullptr && core::ValidateSchedule(model, *hint).valid &&

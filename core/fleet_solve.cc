@@ -11,9 +11,9 @@
 #include "core/check.h"
 #include "core/esta.h"
 #include "core/fnv1a.h"
-#include "core/iflat.h"
 #include "core/partial_order_schedule.h"
 #include "core/random.h"
+#include "core/solver.h"
 
 namespace roverloop::core {
 namespace {
@@ -534,13 +534,15 @@ StatusOr<FleetPlan> SolveFleet(const RobotProblem& problem, const FleetSolveOpti
     ROVERLOOP_CHECK(robot.ok());
     Schedule schedule = search.EvaluateFull(assignment).schedule;
     if (options.iflat_max_iterations > 0 && !search.OutOfTime()) {
-      IflatOptions iflat;
-      iflat.seed = Prng::SeedFor(options.seed, "fleet/iflat/" + std::to_string(k));
-      iflat.max_iterations = options.iflat_max_iterations;
-      iflat.max_fail = options.iflat_max_fail;
-      iflat.initial_attempts = options.esta_restarts;
-      if (options.time_limit_s > 0.0) iflat.time_limit_s = std::max(1e-3, options.time_limit_s - SecondsSince(start));
-      const SolveResult improved = SolveIflat(robot->model, iflat);
+      // Solve, as an agent plans: IFLAT with its restarts on robot models.
+      SolverOptions solver;
+      solver.seed = Prng::SeedFor(options.seed, "fleet/iflat/" + std::to_string(k));
+      solver.local_search = false;
+      solver.iflat.max_iterations = options.iflat_max_iterations;
+      solver.iflat.max_fail = options.iflat_max_fail;
+      solver.iflat.initial_attempts = options.esta_restarts;
+      if (options.time_limit_s > 0.0) solver.time_limit_s = std::max(1e-3, options.time_limit_s - SecondsSince(start));
+      const SolveResult improved = Solve(robot->model, solver);
       plan.hit_time_limit = plan.hit_time_limit || improved.hit_time_limit;
       if (improved.found && improved.schedule.makespan < schedule.makespan) schedule = improved.schedule;
     }

@@ -11,7 +11,8 @@
 /// without jobs only the first is tried), then an iterated local search over moves (one job to another rover) and
 /// swaps (two jobs of different rovers), first improvement in a seeded order, with a
 /// random kick from the best assignment at each local optimum. Last, IFLAT improves
-/// the joint plans of the best few assignments and the best result is kept.
+/// the joint plans of the best few assignments (through core::Solve, so with its
+/// restarts on robot models, as the agents plan) and the best result is kept.
 ///
 /// Cost: the greedy schedules up to jobs x rovers candidates, each a whole ESTA pass
 /// over the joint model, so large fleets (tens of rovers, hundreds of jobs) take long:

@@ -44,9 +44,9 @@ TEST(TraceHash, LabSingleWithItsEventsFile) {
   EXPECT_EQ(HashOf(Load("lab-single"), &*script), "3a1b90e2cf9a553a");
 }
 
-TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "a2ba7963ac9ee68c"); }
+TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "50b8224c988a8f15"); }
 
-TEST(TraceHash, LunarOxygenFleet) { EXPECT_EQ(HashOf(Load("lunar-oxygen-fleet")), "da1ad3dc24271486"); }
+TEST(TraceHash, LunarOxygenFleet) { EXPECT_EQ(HashOf(Load("lunar-oxygen-fleet")), "e5caeb6af7784801"); }
 
 TEST(TraceHash, ThreeRoverGenerated) { EXPECT_EQ(HashOf(ThreeRovers()), "920d841e2b51b327"); }
 
