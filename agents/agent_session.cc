@@ -88,7 +88,14 @@ proto::Envelope AgentSession::Plan(const proto::PlanRequest& request) {
   };
   if (request.time() < 0) return refuse("plan_request.time = " + std::to_string(request.time()) + ": must be >= 0");
   if (request.time() != 0 || request.history_size() > 0 || request.has_state()) return Resume(request);
-  if (agent_ != nullptr) return refuse("rover '" + rover_ + "' already has a plan: a later plan needs a time and a state");
+  if (request.again() && (agent_ == nullptr || observed_)) {
+    return refuse(std::string("plan_request.again: rover '") + rover_ + "' " +
+                  (agent_ == nullptr ? "has no plan to make again: send its first plan without again"
+                                     : "has been observed: a plan during the run needs a time and a state"));
+  }
+  if (agent_ != nullptr && !request.again()) {
+    return refuse("rover '" + rover_ + "' already has a plan: a later plan needs a time and a state (or again, before the run)");
+  }
   std::map<std::string, int> index;
   for (size_t j = 0; j < problem_->jobs.size(); ++j) index[problem_->jobs[j].name] = static_cast<int>(j);
   std::vector<int> jobs;
@@ -103,12 +110,13 @@ proto::Envelope AgentSession::Plan(const proto::PlanRequest& request) {
   if (jobs.empty()) return refuse("plan_request.jobs is empty: give the agent at least one job");
   core::StatusOr<std::unique_ptr<RoverAgent>> created = RoverAgent::Create(*problem_, rover_index_, options_, std::move(jobs));
   if (!created.ok()) return refuse(created.status().message());
-  agent_ = std::move(created).value();
-  agent_->HoldReservations({request.reservations().begin(), request.reservations().end()});
-  if (core::Status planned = agent_->Plan({request.hint().begin(), request.hint().end()}); !planned.ok()) {
-    agent_.reset();
+  // A plan made again replaces the agent's only once it is made.
+  std::unique_ptr<RoverAgent> agent = std::move(created).value();
+  agent->HoldReservations({request.reservations().begin(), request.reservations().end()});
+  if (core::Status planned = agent->Plan({request.hint().begin(), request.hint().end()}); !planned.ok()) {
     return refuse(planned.message());
   }
+  agent_ = std::move(agent);
   return PlanReplyOf();
 }
 
@@ -300,6 +308,7 @@ proto::Envelope AgentSession::Cycle(const proto::Observation& observation) {
                    ": observations come in time order");
   }
   last_time_ = observation.time();
+  observed_ = true;
   // In the agent's own time (mission_resume.h).
   proto::Observation seen = observation;
   seen.set_time(observation.time() - offset_);

@@ -7,6 +7,8 @@
 /// After a cycle that changed the plan's facility reservations, the AgentReply carries
 /// them all, published again (fleets only); an Observation may carry the others'
 /// reservations to hold from now on (RoverAgent::HoldReservations).
+/// A PlanRequest with `again`, before the first observation, makes the first plan
+/// again (a round of the coordinator's first plans), replacing it when it finds one.
 /// A PlanRequest with a time or a history resumes the mission from the state it gives
 /// (mission_resume.h), replacing any agent the session had.
 /// Anything else, or a request that does not fit (an observation for another rover,
@@ -75,8 +77,10 @@ class AgentSession {
   // A resumed agent counts time from `offset_` (mission_resume.h): messages are
   // shifted by it on the way in and out.
   core::Time offset_ = 0;
-  // The time of the last observation answered.
+  // The time of the last observation answered, and whether there was one (a plan is
+  // made again only before).
   core::Time last_time_ = 0;
+  bool observed_ = false;
   // Events to hand the resumed agent with its first observation.
   std::vector<proto::Event> pending_events_;
   // The reservations last published (PlanReply or AgentReply), in the link's time;

@@ -276,6 +276,8 @@ void ExecutionMonitor::MoveReservation(size_t ghost, Time from, Time to, std::st
   g.name = std::move(name);
 }
 
+void ExecutionMonitor::SetItemsNeverWait(bool never) { items_never_wait_ = never; }
+
 void ExecutionMonitor::SetPublishedArrivals(std::vector<Time> from) { published_arrivals_ = std::move(from); }
 
 void ExecutionMonitor::SplitEnergyGhost(size_t ghost, int64_t deficit, Time recharged) {
@@ -411,7 +413,7 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
   // No item of this rover waits at a facility another rover has reserved: a process
   // there whose unload has not started begins as the unload ends (a delayed process
   // exactly its delay later: the item waits that long anyway).
-  std::vector<bool> reserved(catalog_->problem().facilities.size(), false);
+  std::vector<bool> reserved(catalog_->problem().facilities.size(), items_never_wait_);
   for (const GhostActivity& ghost : ghosts_) {
     if (ghost.kind == GhostActivity::Kind::kReservation && ghost.to > ghost.from) {
       reserved[static_cast<size_t>(ghost.facility)] = true;

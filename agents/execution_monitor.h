@@ -119,6 +119,11 @@ class ExecutionMonitor {
   /// withdrawn) and renames it.
   void MoveReservation(size_t ghost, core::Time from, core::Time to, std::string name);
 
+  /// With `never`, no item of this rover waits at any facility, as at one another rover
+  /// has reserved (RoverAgent::Plan, when a plan would process items out of their
+  /// arrival order, which the world does not).
+  void SetItemsNeverWait(bool never);
+
   /// This rover's facility reservations as it last published them (DESIGN.md, "Shared
   /// facilities"): `from[a]`, for process `a`, is the published arrival of its item at
   /// its facility (the end of the unload that brings it; -1: none). From then on that
@@ -158,6 +163,7 @@ class ExecutionMonitor {
   std::vector<GhostActivity> ghosts_;
   /// Per activity, the published arrival (SetPublishedArrivals), or empty.
   std::vector<core::Time> published_arrivals_;
+  bool items_never_wait_ = false;
   int64_t unmatched_reports_ = 0;
 };
 

@@ -133,6 +133,22 @@ std::vector<std::pair<core::ActivityId, core::ActivityId>> RoverAgent::FacilityV
   return out;
 }
 
+bool RoverAgent::ProcessesInArrivalOrder(const core::Schedule& schedule) const {
+  const std::vector<std::pair<core::ActivityId, core::ActivityId>> visits = FacilityVisits();
+  auto arrival = [&](core::ActivityId unload) {
+    return schedule.start[static_cast<size_t>(unload)] + model_.activities[static_cast<size_t>(unload)].duration;
+  };
+  for (const auto& [unload_a, a] : visits) {
+    for (const auto& [unload_b, b] : visits) {
+      if (robot_.activities[static_cast<size_t>(a)].facility != robot_.activities[static_cast<size_t>(b)].facility) continue;
+      if (arrival(unload_a) < arrival(unload_b) && schedule.start[static_cast<size_t>(a)] > schedule.start[static_cast<size_t>(b)]) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
 std::vector<proto::FacilityReservation> RoverAgent::CalcReservations() const {
   std::vector<proto::FacilityReservation> out;
   if (!planned_) return out;
@@ -185,6 +201,15 @@ core::Status RoverAgent::Plan(const std::vector<proto::PlannedActivity>& hint) {
   }
   core::Status planned = manager_->Plan(model_, hinted ? &*hinted : nullptr);
   if (!planned.ok()) return planned;
+  // A facility processes its items in arrival order (DESIGN.md, "Many rovers"): a plan
+  // in which one item waits there while a later one is processed would not run as
+  // planned. Then no item waits at any facility, and the plan is made again.
+  if (!ProcessesInArrivalOrder(manager_->schedule())) {
+    monitor_->SetItemsNeverWait(true);
+    model_ = monitor_->MakeModel(0, -1);
+    planned = manager_->Plan(model_, nullptr);
+    if (!planned.ok()) return planned;
+  }
   planned_ = true;
   const core::Schedule& schedule = manager_->schedule();
   report_.activities.clear();

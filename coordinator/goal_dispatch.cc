@@ -84,6 +84,7 @@ AuctionOutcome RunAuction(const core::RobotProblem& problem, const std::vector<s
                           const AuctionHooks& hooks) {
   AuctionOutcome out;
   out.won.resize(names.size());
+  out.makespan.assign(names.size(), 0);
   std::vector<int> open = jobs;
   std::set<int> live(bidders.begin(), bidders.end());
   std::set<int> stale = live;  // rovers whose plans changed: they bid again
@@ -153,6 +154,7 @@ AuctionOutcome RunAuction(const core::RobotProblem& problem, const std::vector<s
       record.set_committed_makespan(committed->makespan());
       record.set_committed_total_completion(committed->total_completion());
       out.won[static_cast<size_t>(winner)].push_back(job);
+      out.makespan[static_cast<size_t>(winner)] = committed->makespan();
       open.erase(std::find(open.begin(), open.end(), job));
     }
     stale = {winner};

@@ -81,6 +81,8 @@ struct AuctionHooks {
 struct AuctionOutcome {
   /// Per rover, the jobs it won, in award order.
   std::vector<std::vector<int>> won;
+  /// Per rover, the makespan its plan became at its last award (0: it won nothing).
+  std::vector<core::Time> makespan;
   /// Jobs no rover could take (every bid refused), in job order.
   std::vector<int> unawarded;
   /// Rovers whose link failed during the auction, with why; they won nothing more.

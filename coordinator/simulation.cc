@@ -653,6 +653,9 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
   // Central: each rover's part of the joint plan, the plan its agent starts from.
   std::vector<std::vector<proto::PlannedActivity>> hints(rovers);
   std::vector<std::vector<proto::FacilityReservation>> guides(rovers);
+  // Auction: the makespan each rover's plan became at its last award (the first plans'
+  // order).
+  std::vector<core::Time> committed_makespan(rovers, 0);
   if (rovers > 1 && options_.dispatch == proto::TraceHeader::CENTRAL) {
     core::StatusOr<CentralDeal> central = DealCentral(problem_, options_.seed);
     if (!central.ok()) return fail(central.status().message());
@@ -700,48 +703,134 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
                   "': every bid for it was refused (see the auction records of the trace)");
     }
     dealt = std::move(outcome.won);
+    committed_makespan = std::move(outcome.makespan);
   }
   for (size_t r = 0; r < rovers; ++r) {
     std::vector<std::string>& named = result.dealt.emplace_back();
     for (int j : dealt[r]) named.push_back(job_name(j));
     slots[r].SetJobs(std::move(dealt[r]), problem_);
   }
-  // Plans, in rover order: each rover plans around the reservations of those before it
-  // (DESIGN.md, "Shared facilities"), so the fleet's plan never has two items on one
-  // facility at once.
-  core::Time planned = 0;
-  for (size_t r = 0; r < rovers; ++r) {
-    if (slots[r].jobs.empty()) {
-      slots[r].done = true;
-      continue;
-    }
-    proto::Envelope request;
-    for (int j : slots[r].jobs) request.mutable_plan_request()->add_jobs(problem_.jobs[static_cast<size_t>(j)].name);
-    request.mutable_plan_request()->set_time(0);
-    add_others(r, *request.mutable_plan_request());
-    for (size_t q = r + 1; q < rovers; ++q) {
-      for (const proto::FacilityReservation& res : guides[q]) *request.mutable_plan_request()->add_reservations() = res;
-    }
-    for (const proto::PlannedActivity& a : hints[r]) *request.mutable_plan_request()->add_hint() = a;
+  // The first plans (DESIGN.md, "Shared facilities"): the rovers plan one after another,
+  // each around the reservations of those before it in the plan order, so the fleet's
+  // plan never has two items on one facility at once. The auction's rovers plan in
+  // decreasing order of the makespan they committed to (the bottleneck first, ties by
+  // rover order), the others in rover order. Then improvement rounds: the rover whose
+  // plan ends last, when it is not first already, moves to the front and every rover
+  // plans again in the new order; a round is kept only if the fleet's makespan goes
+  // down, else undone (the rovers it changed plan again as before: plans are a function
+  // of their requests). At most rovers - 1 rounds; each plan is traced with its round.
+  std::vector<size_t> order(rovers);
+  for (size_t r = 0; r < rovers; ++r) order[r] = r;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return committed_makespan[a] > committed_makespan[b]; });
+  for (size_t r = 0; r < rovers; ++r) slots[r].done = slots[r].jobs.empty();
+  // Per rover: the request of its plan and the plan, as kept.
+  std::vector<proto::Envelope> asked(rovers);
+  std::vector<proto::PlanReply> plans(rovers);
+  enum class Planned { kDone, kRefused, kStop };
+  std::string plan_failure;
+  // One plan of rover r from `request`, traced; its reply goes to `into`.
+  auto plan_one = [&](size_t r, const proto::Envelope& request, int round, bool undo, proto::PlanReply& into) {
     send(r, request);
     core::StatusOr<proto::Envelope> answer = receive(r);
-    if (!answer.ok()) return fail("rover " + names[r] + " has no plan: " + answer.status().message());
-    const proto::PlanReply& reply = answer->plan_reply();
+    if (!answer.ok()) {
+      plan_failure = "rover " + names[r] + " has no plan: " + answer.status().message();
+      return Planned::kStop;
+    }
+    into = answer->plan_reply();
     proto::TraceRecord record;
     proto::PlanRecord* plan = record.mutable_plan();
     plan->set_time(0);
     plan->set_rover(names[r]);
-    for (int j : slots[r].jobs) plan->add_jobs(problem_.jobs[static_cast<size_t>(j)].name);
-    plan->set_ok(reply.ok());
-    plan->set_error(reply.error());
-    plan->set_makespan(reply.makespan());
-    publish(r, reply, *plan);
-    if (!emit(record)) return finish();
-    if (!reply.ok()) return fail("rover " + names[r] + " has no plan: " + reply.error());
-    planned = std::max<core::Time>(planned, reply.makespan());
+    for (int j : slots[r].jobs) plan->add_jobs(job_name(j));
+    plan->set_ok(into.ok());
+    plan->set_error(into.error());
+    plan->set_makespan(into.makespan());
+    plan->set_round(round);
+    plan->set_undo(undo);
+    if (rovers > 1) *plan->mutable_reservations() = into.reservations();
+    if (!emit(record)) return Planned::kStop;
+    if (!into.ok()) {
+      plan_failure = "rover " + names[r] + " has no plan: " + into.error();
+      return Planned::kRefused;
+    }
+    return Planned::kDone;
+  };
+  // Every rover with jobs plans in `plan_order`, around the plans of the rovers before
+  // it (in round 0 of the central dispatch also around the joint plan's intervals of
+  // those after it, its own part of the joint plan as a hint).
+  auto plan_round = [&](const std::vector<size_t>& plan_order, int round, std::vector<proto::PlanReply>& into,
+                        std::vector<proto::Envelope>& requests) {
+    for (size_t k = 0; k < plan_order.size(); ++k) {
+      const size_t r = plan_order[k];
+      if (slots[r].jobs.empty()) continue;
+      proto::Envelope& request = requests[r];
+      request.Clear();
+      proto::PlanRequest* plan = request.mutable_plan_request();
+      for (int j : slots[r].jobs) plan->add_jobs(job_name(j));
+      plan->set_time(0);
+      plan->set_again(round > 0);
+      for (size_t q = 0; q < k; ++q) {
+        for (const proto::FacilityReservation& res : into[plan_order[q]].reservations()) *plan->add_reservations() = res;
+      }
+      if (round == 0) {
+        for (size_t q = k + 1; q < plan_order.size(); ++q) {
+          for (const proto::FacilityReservation& res : guides[plan_order[q]]) *plan->add_reservations() = res;
+        }
+        for (const proto::PlannedActivity& a : hints[r]) *plan->add_hint() = a;
+      }
+      const Planned done = plan_one(r, request, round, false, into[r]);
+      if (done != Planned::kDone) return done;
+    }
+    return Planned::kDone;
+  };
+  auto fleet_makespan = [&](const std::vector<proto::PlanReply>& of) {
+    core::Time m = 0;
+    for (const proto::PlanReply& reply : of) m = std::max<core::Time>(m, reply.makespan());
+    return m;
+  };
+  if (const Planned done = plan_round(order, 0, plans, asked); done != Planned::kDone) {
+    return result.aborted ? finish() : fail(plan_failure);
+  }
+  core::Time planned = fleet_makespan(plans);
+  for (int round = 1; round < static_cast<int>(rovers); ++round) {
+    size_t bottleneck = order.front();
+    for (size_t r = 0; r < rovers; ++r) {
+      if (plans[r].makespan() > plans[bottleneck].makespan()) bottleneck = r;
+    }
+    if (bottleneck == order.front()) break;
+    std::vector<size_t> tried = {bottleneck};
+    for (size_t r : order) {
+      if (r != bottleneck) tried.push_back(r);
+    }
+    std::vector<proto::PlanReply> tried_plans = plans;
+    std::vector<proto::Envelope> tried_asked = asked;
+    const Planned done = plan_round(tried, round, tried_plans, tried_asked);
+    if (done == Planned::kStop) return result.aborted ? finish() : fail(plan_failure);
+    if (done == Planned::kDone && fleet_makespan(tried_plans) < planned) {
+      order = std::move(tried);
+      plans = std::move(tried_plans);
+      asked = std::move(tried_asked);
+      planned = fleet_makespan(plans);
+      continue;
+    }
+    // Undone: the rovers whose plans the round changed plan again as before.
+    for (size_t r : order) {
+      if (slots[r].jobs.empty() || tried_plans[r].SerializeAsString() == plans[r].SerializeAsString()) continue;
+      asked[r].mutable_plan_request()->set_again(true);
+      proto::PlanReply again;
+      if (plan_one(r, asked[r], round, true, again) == Planned::kStop) return result.aborted ? finish() : fail(plan_failure);
+      if (again.SerializeAsString() != plans[r].SerializeAsString()) {
+        return fail("rover " + names[r] + " did not plan again as before when round " + std::to_string(round) +
+                    " of the first plans was undone (a plan must be a function of its request)");
+      }
+    }
+    break;
   }
   // What each rover holds from now on (the joint plan's intervals guided the first
-  // plans only): rover r those of the rovers before it.
+  // plans only): the plans published in the plan order, each rover those before it.
+  for (size_t r : order) {
+    if (!slots[r].jobs.empty()) (void)table.Publish(static_cast<int>(r), under_way(plans[r].reservations()), 0, true);
+  }
   for (size_t r = 0; r < rovers; ++r) slots[r].told = table.HeldBy(static_cast<int>(r));
   table_changed = false;
   if (options_.plan_only) return finish();

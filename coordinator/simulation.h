@@ -5,6 +5,11 @@
 /// records every plan, observation, command, event, repair and link event as the run's
 /// trace.
 ///
+/// Before the run, the first plans: the rovers plan one after another, each around the
+/// facility reservations of those before it, then improvement rounds move the rover
+/// whose plan ends last to the front while that shortens the fleet's makespan (see
+/// Run(); README, "--dispatch").
+///
 /// Conservative lockstep: each cycle the host observes every rover, sends the
 /// observation to each agent that has news (reports, events, a changed facility or
 /// load, or a time it asked to be woken at), waits for every answer, and only then

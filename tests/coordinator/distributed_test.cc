@@ -60,7 +60,7 @@ TEST(Distributed, AgentProcessesGiveTheInProcessTraceHash) {
   ASSERT_TRUE(d.processes);
   const RunResult result = d.sim->Run(nullptr, *d.server);
   EXPECT_TRUE(result.completed) << result.failure;
-  EXPECT_EQ(result.trace_hash, "920d841e2b51b327");  // tests/coordinator/trace_hash_test.cc
+  EXPECT_EQ(result.trace_hash, "c3454c3a0fbb7249");  // tests/coordinator/trace_hash_test.cc
   for (const AgentExit& exit : d.processes->WaitAll(std::chrono::seconds(20))) {
     EXPECT_TRUE(exit.exited && exit.exit_code == 0) << exit.Describe();
   }

@@ -250,10 +250,13 @@ TEST(SharedFacilities, TheJointPlanIsValidAndExecutedAsPlanned) {
 TEST(SharedFacilities, PublishedReservationsNeverOverlap) {
   const FleetRun run = RunFleet(Generated(4, 12, 9, 2), RunOptions{});
   ASSERT_TRUE(run.result.completed) << run.result.failure;
-  std::vector<proto::FacilityReservation> all;
+  // The plans kept: each rover's last (the first plans' rounds trace the plans tried).
+  std::map<std::string, std::vector<proto::FacilityReservation>> kept;
   for (const proto::TraceRecord& record : run.records) {
-    if (record.has_plan()) all.insert(all.end(), record.plan().reservations().begin(), record.plan().reservations().end());
+    if (record.has_plan()) kept[record.plan().rover()].assign(record.plan().reservations().begin(), record.plan().reservations().end());
   }
+  std::vector<proto::FacilityReservation> all;
+  for (const auto& [rover, reservations] : kept) all.insert(all.end(), reservations.begin(), reservations.end());
   for (size_t a = 0; a < all.size(); ++a) {
     for (size_t b = a + 1; b < all.size(); ++b) {
       if (all[a].facility() != all[b].facility() || all[a].rover() == all[b].rover()) continue;

@@ -134,15 +134,16 @@ TEST(LostAgent, ARejoinedAgentReplansAndTheMissionCompletes) {
   EXPECT_TRUE(run.result.completed) << run.result.failure;
   EXPECT_EQ(run.result.completed_jobs, 9);
   EXPECT_EQ(run.result.agents_rejoined, 1);
-  // The rejoined agent planned from the state it was given.
+  // The rejoined agent planned from the state it was given (once, after the first
+  // plans' rounds at time 0).
   int plans_of_r2 = 0;
   for (const proto::TraceRecord& record : run.records) {
-    if (record.has_plan() && record.plan().rover() == "r2") {
+    if (record.has_plan() && record.plan().rover() == "r2" && record.plan().time() > 0) {
       ++plans_of_r2;
       EXPECT_TRUE(record.plan().ok()) << record.plan().error();
     }
   }
-  EXPECT_EQ(plans_of_r2, 2);
+  EXPECT_EQ(plans_of_r2, 1);
 }
 
 TEST(LostAgent, TheOnlyRoverLostForGoodLeavesEveryJobExplained) {

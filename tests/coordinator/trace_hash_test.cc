@@ -46,9 +46,9 @@ TEST(TraceHash, LabSingleWithItsEventsFile) {
 
 TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "50b8224c988a8f15"); }
 
-TEST(TraceHash, LunarOxygenFleet) { EXPECT_EQ(HashOf(Load("lunar-oxygen-fleet")), "e5caeb6af7784801"); }
+TEST(TraceHash, LunarOxygenFleet) { EXPECT_EQ(HashOf(Load("lunar-oxygen-fleet")), "7c89825100683994"); }
 
-TEST(TraceHash, ThreeRoverGenerated) { EXPECT_EQ(HashOf(ThreeRovers()), "920d841e2b51b327"); }
+TEST(TraceHash, ThreeRoverGenerated) { EXPECT_EQ(HashOf(ThreeRovers()), "c3454c3a0fbb7249"); }
 
 // Lockstep: agents working in parallel change nothing, whatever the thread count.
 TEST(TraceHash, SameOnAThreadPoolOfAnySize) {
@@ -57,7 +57,7 @@ TEST(TraceHash, SameOnAThreadPoolOfAnySize) {
   ASSERT_TRUE(script.ok()) << script.status().message();
   for (int threads : {1, 2, 4}) {
     EXPECT_EQ(HashOf(Load("lab-single"), &*script, threads), "3a1b90e2cf9a553a") << threads << " threads";
-    EXPECT_EQ(HashOf(ThreeRovers(), nullptr, threads), "920d841e2b51b327") << threads << " threads";
+    EXPECT_EQ(HashOf(ThreeRovers(), nullptr, threads), "c3454c3a0fbb7249") << threads << " threads";
   }
 }
 
