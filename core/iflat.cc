@@ -5,9 +5,11 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <utility>
 #include <vector>
 
+#include "core/chaining.h"
 #include "core/check.h"
 
 namespace roverloop::core {
@@ -99,6 +101,134 @@ std::vector<int> DrawRelaxation(const PartialOrderSchedule& pos, const RechargeW
   return retract;
 }
 
+// The arms of a robot model (IflatOptions::arm_move_probability): each unary resource
+// whose transitions a reservoir pays for, with that reservoir.
+// `before` lists the pairs (i, j) of its activities (indices into the unary resource)
+// that the model's own constraints order i before j (a job's loads and unloads), found
+// through the activities between them (its processes): a move that breaks one is never
+// posted.
+struct Arm {
+  const UnaryResource* unary = nullptr;
+  const Reservoir* battery = nullptr;
+  std::vector<std::pair<size_t, size_t>> before;
+};
+
+std::vector<Arm> FindArms(const Model& model) {
+  std::vector<Arm> arms;
+  // Activity a precedes b by the model's own minimum lags.
+  std::vector<std::vector<ActivityId>> next(model.activities.size());
+  for (const TemporalConstraint& c : model.constraints) {
+    if (c.from == kOrigin || c.to == kOrigin || c.lo < 0 || c.lo <= -kNoBound) continue;
+    if (ActivityOf(c.from) != ActivityOf(c.to)) next[static_cast<size_t>(ActivityOf(c.from))].push_back(ActivityOf(c.to));
+  }
+  std::vector<int> index_of(model.activities.size(), -1);
+  std::vector<uint8_t> seen(model.activities.size(), 0);
+  std::vector<ActivityId> stack, visited;
+  for (const Reservoir& r : model.reservoirs) {
+    if (r.transition_resource < 0) continue;
+    const UnaryResource& u = model.unary_resources[static_cast<size_t>(r.transition_resource)];
+    if (!u.has_setups() || u.activities.size() < 2) continue;
+    Arm arm{&u, &r, {}};
+    for (size_t i = 0; i < u.activities.size(); ++i) index_of[static_cast<size_t>(u.activities[i])] = static_cast<int>(i);
+    for (size_t i = 0; i < u.activities.size(); ++i) {
+      // Forward from activity i through non-arm activities to the first arm ones.
+      stack.assign(next[static_cast<size_t>(u.activities[i])].begin(), next[static_cast<size_t>(u.activities[i])].end());
+      while (!stack.empty()) {
+        const ActivityId a = stack.back();
+        stack.pop_back();
+        if (seen[static_cast<size_t>(a)]) continue;
+        seen[static_cast<size_t>(a)] = 1;
+        visited.push_back(a);
+        if (index_of[static_cast<size_t>(a)] >= 0) {
+          arm.before.push_back({i, static_cast<size_t>(index_of[static_cast<size_t>(a)])});
+        } else {
+          stack.insert(stack.end(), next[static_cast<size_t>(a)].begin(), next[static_cast<size_t>(a)].end());
+        }
+      }
+      for (ActivityId a : visited) seen[static_cast<size_t>(a)] = 0;
+      visited.clear();
+    }
+    for (ActivityId a : u.activities) index_of[static_cast<size_t>(a)] = -1;
+    arms.push_back(std::move(arm));
+  }
+  return arms;
+}
+
+// An arm's activities (indices into its unary resource) in the order of `schedule`.
+std::vector<size_t> CalcArmOrder(const Arm& arm, const Schedule& schedule) {
+  const std::vector<ActivityId>& activities = arm.unary->activities;
+  std::vector<size_t> order(activities.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return std::make_pair(schedule.start[static_cast<size_t>(activities[a])], a) <
+           std::make_pair(schedule.start[static_cast<size_t>(activities[b])], b);
+  });
+  return order;
+}
+
+// The transport energy an arm spends visiting its activities in `order`.
+int64_t CalcTransportEnergy(const Arm& arm, const std::vector<size_t>& order) {
+  auto cls = [&](size_t i) { return static_cast<size_t>(arm.unary->setup_class[i]); };
+  int64_t energy = arm.battery->initial_transition.empty() ? 0 : arm.battery->initial_transition[cls(order[0])];
+  for (size_t k = 0; k + 1 < order.size(); ++k) energy += arm.battery->transition_energy[cls(order[k])][cls(order[k + 1])];
+  return energy;
+}
+
+// Appends to `chain` the precedences that order an arm as `order`: each activity, then
+// the next after the setup.
+void AppendArmChain(const Arm& arm, const std::vector<size_t>& order, std::vector<Precedence>& chain) {
+  const UnaryResource& u = *arm.unary;
+  for (size_t k = 0; k + 1 < order.size(); ++k) {
+    const size_t i = order[k], j = order[k + 1];
+    chain.push_back({EndOf(u.activities[i]), StartOf(u.activities[j]),
+                     u.setup_matrix[static_cast<size_t>(u.setup_class[i])][static_cast<size_t>(u.setup_class[j])]});
+  }
+}
+
+// One arm move (IflatOptions::arm_move_probability) from the arm orders of `schedule`
+// into `pos`, which holds no solver precedence: a segment of one arm's order moves, and
+// every arm's order is posted. With `energy_bound`, only moves that keep the moved
+// arm's transport energy at most what it was. False when none of the draws posts.
+bool PostArmMove(const std::vector<Arm>& arms, const Schedule& schedule, bool energy_bound,
+                 PartialOrderSchedule& pos, Prng& prng) {
+  const size_t moved = static_cast<size_t>(prng.UniformInt(0, static_cast<int64_t>(arms.size()) - 1));
+  const Arm& arm = arms[moved];
+  const std::vector<size_t> from_order = CalcArmOrder(arm, schedule);
+  const int64_t energy = CalcTransportEnergy(arm, from_order);
+  const int64_t n = static_cast<int64_t>(from_order.size());
+  std::vector<Precedence> others;
+  for (size_t a = 0; a < arms.size(); ++a) {
+    if (a != moved) AppendArmChain(arms[a], CalcArmOrder(arms[a], schedule), others);
+  }
+  std::vector<size_t> position(from_order.size());
+  std::vector<Precedence> chain;
+  auto chain_of = [&](const std::vector<size_t>& order) -> const std::vector<Precedence>& {
+    chain = others;
+    AppendArmChain(arm, order, chain);
+    return chain;
+  };
+  for (int draw = 0; draw < 50; ++draw) {
+    // Or-opt: `length` activities from `from` go to position `to` of the rest.
+    const int64_t length = prng.UniformInt(1, std::min<int64_t>(4, n - 1));
+    const int64_t from = prng.UniformInt(0, n - length);
+    int64_t to = prng.UniformInt(0, n - length - 1);
+    if (to >= from) ++to;
+    std::vector<size_t> order = from_order;
+    const std::vector<size_t> segment(order.begin() + from, order.begin() + from + length);
+    order.erase(order.begin() + from, order.begin() + from + length);
+    order.insert(order.begin() + to, segment.begin(), segment.end());
+    if (energy_bound && CalcTransportEnergy(arm, order) > energy) continue;
+    for (size_t k = 0; k < order.size(); ++k) position[order[k]] = k;
+    if (std::any_of(arm.before.begin(), arm.before.end(),
+                    [&](const std::pair<size_t, size_t>& b) { return position[b.first] > position[b.second]; })) {
+      continue;
+    }
+    // PostAll changes nothing when the orders cannot be met (e.g. within the horizon).
+    if (pos.PostAll(chain_of(order))) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 // Tails are longest paths of minimum lags from each point to the end of the schedule
@@ -151,39 +281,89 @@ Time CalcMakespanLowerBound(const PartialOrderSchedule& pos) {
 SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
   const Clock::time_point start = Clock::now();
   SolveResult result;
-  StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(model);
+  const double first_limit_s =
+      options.first_solution_time_limit_s > 0.0 ? options.first_solution_time_limit_s : options.time_limit_s;
+  auto after = [&](double seconds) {
+    return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  };
+  // Past the limit while building (a large model): no schedule within it.
+  auto no_time = [&] {
+    result.hit_time_limit = true;
+    result.message = "no schedule within the time limit of " + FormatSeconds(first_limit_s) + " s: raise the time limit";
+    result.seconds = SecondsSince(start);
+    return result;
+  };
+  StatusOr<PartialOrderSchedule> made =
+      PartialOrderSchedule::Make(model, first_limit_s > 0.0 ? after(first_limit_s) : Clock::time_point::max());
   if (!made.ok()) {
+    if (first_limit_s > 0.0 && SecondsSince(start) >= first_limit_s) return no_time();
     result.message = made.status().message();
     return result;
   }
-  const PartialOrderSchedule empty = std::move(made).value();
-  result.lower_bound = std::max(CalcMakespanLowerBound(empty), options.target_makespan);
+  PartialOrderSchedule current = std::move(made).value();
+  result.lower_bound = std::max(CalcMakespanLowerBound(current), options.target_makespan);
   Prng prng(Prng::DeriveSeed(options.seed, 1));
   auto out_of_time = [&] {
     return options.time_limit_s > 0.0 && SecondsSince(start) >= options.time_limit_s;
   };
+  // The network with no solver precedence, kept only when something starts again from
+  // it (a copy costs as much as the network: not on a chained first schedule alone).
+  std::optional<PartialOrderSchedule> empty;
+  if (options.first_solution != FirstSolution::kChaining || options.restart_after > 0) empty = current;
+  auto reset = [&] {
+    if (empty) {
+      current = *empty;
+      return;
+    }
+    std::vector<int> all(static_cast<size_t>(current.num_posted()));
+    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+    current.Retract(all);
+  };
 
   // Every pass stops at the time limit too, the first one included: on a large
   // problem one pass may take longer than the whole limit.
-  const double first_limit_s =
-      options.first_solution_time_limit_s > 0.0 ? options.first_solution_time_limit_s : options.time_limit_s;
   EstaOptions esta = options.esta;
-  if (first_limit_s > 0.0) {
-    esta.deadline = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(first_limit_s));
-  }
+  if (first_limit_s > 0.0) esta.deadline = after(first_limit_s);
+  if (first_limit_s > 0.0 && SecondsSince(start) >= first_limit_s) return no_time();
+  // A serial schedule chained into a partial order (core/chaining.h).
+  auto chain = [&] {
+    ChainingOptions chaining;
+    chaining.deadline = esta.deadline;
+    StatusOr<Schedule> serial = MakeSerialSchedule(model, chaining);
+    if (serial.ok() && ChainSchedule(*serial, current, options.horizon_margin, chaining.deadline).ok()) return true;
+    reset();
+    return false;
+  };
   // First solution: the deterministic ESTA, then randomized restarts if it dead-ends.
-  PartialOrderSchedule current = empty;
-  EstaResult pass = RunEsta(current, esta, &prng);
+  bool chained = options.first_solution == FirstSolution::kChaining && chain();
+  EstaResult pass;
+  if (!chained) {
+    EstaOptions first = esta;
+    if (options.first_solution == FirstSolution::kEstaThenChaining) {
+      if (first_limit_s > 0.0) first.deadline = after(options.esta_share * first_limit_s);
+      if (options.first_pass_max_steps > 0) first.max_steps = std::min(first.max_steps, options.first_pass_max_steps);
+    }
+    pass = RunEsta(current, first, &prng);
+    const bool stopped = !pass.solved && (pass.hit_time_limit || pass.steps >= first.max_steps);
+    if (options.first_solution == FirstSolution::kEstaThenChaining && stopped) {
+      reset();
+      chained = chain();
+      // What is left of the limit goes to a whole ESTA pass when chaining fails too.
+      if (!chained) pass = RunEsta(current, esta, &prng);
+    }
+  }
   EstaOptions restart = esta;
   restart.randomization = std::max(restart.randomization, 0.1);
-  for (int64_t attempt = 0; !pass.solved && !pass.hit_time_limit && attempt < options.initial_attempts; ++attempt) {
+  for (int64_t attempt = 0; !chained && !pass.solved && !pass.hit_time_limit && attempt < options.initial_attempts;
+       ++attempt) {
     if (first_limit_s > 0.0 && SecondsSince(start) >= first_limit_s) {
       pass.hit_time_limit = true;
       break;
     }
-    current = empty;
+    reset();
     pass = RunEsta(current, restart, &prng);
   }
+  if (chained) pass.solved = true;
   if (!pass.solved) {
     result.hit_time_limit = pass.hit_time_limit;
     result.message = pass.hit_time_limit
@@ -193,12 +373,11 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
     result.seconds = SecondsSince(start);
     return result;
   }
-  if (options.time_limit_s > 0.0) {
-    esta.deadline = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit_s));
-  }
+  if (options.time_limit_s > 0.0) esta.deadline = after(options.time_limit_s);
   result.found = true;
   result.schedule = current.EarliestSchedule();
   result.first_makespan = result.schedule.makespan;
+  result.first_chained = chained;
   result.seconds_to_best = SecondsSince(start);
 
   // From here on the horizon follows the best makespan plus a margin: slacks then
@@ -213,6 +392,16 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
   const RechargeWaits waits(model);
   EstaOptions restart_esta = esta;
   restart_esta.randomization = std::max(restart_esta.randomization, options.restart_randomization);
+  const std::vector<Arm> arms =
+      options.arm_move_probability > 0.0 || options.energy_bound_arm_move_probability > 0.0 ? FindArms(model)
+                                                                                             : std::vector<Arm>();
+  // Whether the current schedule waits for charge on its critical path.
+  auto energy_bound = [&] {
+    for (int i : current.CriticalPosted(prng)) {
+      if (waits.IsWait(current.posted(i))) return true;
+    }
+    return false;
+  };
   int64_t fails = 0;
   while (fails < options.max_fail && result.iterations < options.max_iterations &&
          result.schedule.makespan > result.lower_bound) {
@@ -221,11 +410,21 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
       break;
     }
     ++result.iterations;
+    bool improving_only = false;  // an arm move while the battery does not bind
     if (options.restart_after > 0 && fails > 0 && fails % options.restart_after == 0) {
       // A restart (IflatOptions::restart_after): from no solver precedence, randomized.
-      current = empty;
+      current = *empty;
       ROVERLOOP_CHECK(current.TightenHorizon(deadline(result.schedule.makespan)));
       pass = RunEsta(current, restart_esta, &prng);
+    } else if (const bool bound = !arms.empty() && energy_bound();
+               !arms.empty() && prng.Bernoulli(bound ? options.energy_bound_arm_move_probability
+                                                     : options.arm_move_probability)) {
+      // An arm move (IflatOptions::arm_move_probability), from the current schedule.
+      const Schedule from = current.EarliestSchedule();
+      improving_only = !bound;
+      reset();
+      ROVERLOOP_CHECK(current.TightenHorizon(deadline(result.schedule.makespan)));
+      pass = PostArmMove(arms, from, bound, current, prng) ? RunEsta(current, esta, &prng) : EstaResult{};
     } else {
       // Critical-path relaxations; when they draw nothing, a wide one (IflatOptions).
       size_t retracted = 0;
@@ -262,6 +461,11 @@ SolveResult SolveIflat(const Model& model, const IflatOptions& options) {
       fails = 0;
     } else {
       ++fails;
+      // Such an arm move is not taken when it makes the walk worse (IflatOptions).
+      if (improving_only && makespan > accepted.CalcMakespan()) {
+        current = accepted;
+        continue;
+      }
     }
     accepted = current;
   }

@@ -12,6 +12,18 @@
 
 namespace roverloop::core {
 
+/// How SolveIflat makes its first schedule.
+enum class FirstSolution {
+  /// ESTA's first pass, then randomized passes if it dead-ends.
+  kEsta,
+  /// A serial schedule chained into a partial order (core/chaining.h); ESTA when the
+  /// serial schedule fails (e.g. on maximum time lags).
+  kChaining,
+  /// ESTA, and chaining when its first pass stops at `esta_share` of the first
+  /// schedule's time limit or at `first_pass_max_steps` precedences.
+  kEstaThenChaining,
+};
+
 struct IflatOptions {
   /// Seed of the run: relaxations draw from Prng(Prng::DeriveSeed(seed, 1)).
   uint64_t seed = 1;
@@ -36,6 +48,25 @@ struct IflatOptions {
   /// row (SolverOptions turns restarts on for robot models).
   int64_t restart_after = 0;
   double restart_randomization = 1.0;
+  /// On models whose reservoirs pay for the transitions of unary resources (the
+  /// robot's battery and arm, CompileRobotProblem), the probability that an iteration
+  /// is an arm move instead of a relaxation (0: never): in the current schedule's order
+  /// of one arm, a segment of one to four consecutive activities moves elsewhere, every
+  /// arm's order is posted as a chain from no solver precedence, and ESTA levels the
+  /// rest (facilities, capacity, battery). For a given arm order, ESTA's recharge waits
+  /// are exact (with the exact optimum's arm and facility orders posted, one pass
+  /// reaches the optimum on all 150 tiny instances of tests/core/robot_exact_test.cc);
+  /// what the battery costs is decided by the order, and relaxations re-flatten into
+  /// the orders ESTA ranked by slack alone, blind to the battery it levels last.
+  /// Such a move is taken only when it does not make the walk's makespan worse (taking
+  /// worse ones took the loose C=3 scenarios of the generated family from 2.38 to 2.50
+  /// times the lower bound).
+  double arm_move_probability = 0.0;
+  /// The same when the current schedule is bound by energy (a recharge wait on its
+  /// critical path). Then a move is drawn only among those that do not raise the arm's
+  /// transport energy (up to 50 draws; none: the iteration fails), and the walk goes on
+  /// from it whatever its makespan, as from a relaxation.
+  double energy_bound_arm_move_probability = 0.0;
   /// Stop after this many iterations in a row without a better makespan.
   int64_t max_fail = 5000;
   /// Deterministic work limit: at most this many iterations in all.
@@ -47,6 +78,11 @@ struct IflatOptions {
   /// that does not finish within it ends the solve with no schedule and
   /// SolveResult::hit_time_limit.
   double first_solution_time_limit_s = 0.0;
+  FirstSolution first_solution = FirstSolution::kEsta;
+  /// kEstaThenChaining: the share of the first schedule's limit ESTA's first pass gets,
+  /// and a deterministic cap on its precedences (0: none but EstaOptions::max_steps).
+  double esta_share = 0.5;
+  int64_t first_pass_max_steps = 0;
   /// Stop as soon as the makespan reaches this value (e.g. a known lower bound).
   Time target_makespan = 0;
   /// After the first schedule, the horizon is (1 + margin) x the best makespan.
@@ -61,8 +97,10 @@ struct SolveResult {
   /// True when a schedule satisfying every constraint was found.
   bool found = false;
   Schedule schedule;
-  /// The makespan of the first schedule (one ESTA pass), for comparison.
+  /// The makespan of the first schedule (one ESTA pass, or chaining), for comparison.
   Time first_makespan = 0;
+  /// True when the first schedule came from chaining (IflatOptions::first_solution).
+  bool first_chained = false;
   /// A lower bound on the makespan (CalcMakespanLowerBound).
   Time lower_bound = 0;
   int64_t iterations = 0;

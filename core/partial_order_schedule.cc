@@ -6,7 +6,8 @@
 
 namespace roverloop::core {
 
-StatusOr<PartialOrderSchedule> PartialOrderSchedule::Make(const Model& model) {
+StatusOr<PartialOrderSchedule> PartialOrderSchedule::Make(const Model& model,
+                                                          std::chrono::steady_clock::time_point deadline) {
   for (const CumulativeResource& r : model.cumulative_resources) {
     for (const ResourceUse& use : r.uses) {
       if (use.amount > r.capacity) {
@@ -17,7 +18,9 @@ StatusOr<PartialOrderSchedule> PartialOrderSchedule::Make(const Model& model) {
     }
   }
   bool consistent = false;
-  TemporalNetwork network = MakeTemporalNetwork(model, &consistent);
+  bool timed_out = false;
+  TemporalNetwork network = MakeTemporalNetwork(model, &consistent, deadline, &timed_out);
+  if (timed_out) return Status::Error("the time limit passed while the temporal network of '" + model.name + "' was built");
   if (!consistent) {
     return Status::Error("the temporal constraints of '" + model.name +
                          "' are inconsistent within the horizon " +
@@ -129,10 +132,9 @@ std::vector<int> PartialOrderSchedule::CriticalPosted(Prng& prng) const {
   while (point != kOrigin && network_.lb(point) > 0 && !visited[point]) {
     visited[point] = 1;
     supports.clear();
-    for (EdgeId e : network_.out_edges(point)) {
-      const TemporalNetwork::Edge& edge = network_.edge(e);
-      if (!visited[edge.to] && network_.lb(edge.to) - edge.distance == network_.lb(point)) {
-        supports.push_back(e);
+    for (const TemporalNetwork::Arc& arc : network_.out_arcs(point)) {
+      if (!visited[arc.point] && network_.lb(arc.point) - arc.distance == network_.lb(point)) {
+        supports.push_back(arc.edge);
       }
     }
     if (supports.empty()) break;  // held up only by the origin (a release time)
