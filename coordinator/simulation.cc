@@ -778,6 +778,12 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
         }
         for (const proto::PlannedActivity& a : hints[r]) *plan->add_hint() = a;
       }
+      if (round > 0) {
+        // A rover whose plan request is the one it last planned from keeps that plan.
+        proto::Envelope previous = asked[r];
+        previous.mutable_plan_request()->set_again(true);
+        if (previous.SerializeAsString() == request.SerializeAsString()) continue;
+      }
       const Planned done = plan_one(r, request, round, false, into[r]);
       if (done != Planned::kDone) return done;
     }
@@ -792,39 +798,48 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     return result.aborted ? finish() : fail(plan_failure);
   }
   core::Time planned = fleet_makespan(plans);
-  for (int round = 1; round < static_cast<int>(rovers); ++round) {
+  // Rounds: each tries one order; at most 2 R of them, and R - 1 kept.
+  const int max_rounds = 2 * static_cast<int>(rovers);
+  int round = 0;
+  for (int kept = 1; kept < static_cast<int>(rovers) && round < max_rounds; ++kept) {
     size_t bottleneck = order.front();
     for (size_t r = 0; r < rovers; ++r) {
       if (plans[r].makespan() > plans[bottleneck].makespan()) bottleneck = r;
     }
-    if (bottleneck == order.front()) break;
-    std::vector<size_t> tried = {bottleneck};
-    for (size_t r : order) {
-      if (r != bottleneck) tried.push_back(r);
-    }
-    std::vector<proto::PlanReply> tried_plans = plans;
-    std::vector<proto::Envelope> tried_asked = asked;
-    const Planned done = plan_round(tried, round, tried_plans, tried_asked);
-    if (done == Planned::kStop) return result.aborted ? finish() : fail(plan_failure);
-    if (done == Planned::kDone && fleet_makespan(tried_plans) < planned) {
-      order = std::move(tried);
-      plans = std::move(tried_plans);
-      asked = std::move(tried_asked);
-      planned = fleet_makespan(plans);
-      continue;
-    }
-    // Undone: the rovers whose plans the round changed plan again as before.
-    for (size_t r : order) {
-      if (slots[r].jobs.empty() || tried_plans[r].SerializeAsString() == plans[r].SerializeAsString()) continue;
-      asked[r].mutable_plan_request()->set_again(true);
-      proto::PlanReply again;
-      if (plan_one(r, asked[r], round, true, again) == Planned::kStop) return result.aborted ? finish() : fail(plan_failure);
-      if (again.SerializeAsString() != plans[r].SerializeAsString()) {
-        return fail("rover " + names[r] + " did not plan again as before when round " + std::to_string(round) +
-                    " of the first plans was undone (a plan must be a function of its request)");
+    const size_t at = static_cast<size_t>(std::find(order.begin(), order.end(), bottleneck) - order.begin());
+    bool improved = false;
+    // The bottleneck moves to the front, else one place further back each round, up to
+    // just before where it is.
+    for (size_t to = 0; to < at && round < max_rounds && !improved; ++to) {
+      ++round;
+      std::vector<size_t> tried = order;
+      tried.erase(tried.begin() + static_cast<std::ptrdiff_t>(at));
+      tried.insert(tried.begin() + static_cast<std::ptrdiff_t>(to), bottleneck);
+      std::vector<proto::PlanReply> tried_plans = plans;
+      std::vector<proto::Envelope> tried_asked = asked;
+      const Planned done = plan_round(tried, round, tried_plans, tried_asked);
+      if (done == Planned::kStop) return result.aborted ? finish() : fail(plan_failure);
+      if (done == Planned::kDone && fleet_makespan(tried_plans) < planned) {
+        order = std::move(tried);
+        plans = std::move(tried_plans);
+        asked = std::move(tried_asked);
+        planned = fleet_makespan(plans);
+        improved = true;
+        continue;
+      }
+      // Undone: the rovers whose plans the round changed plan again as before.
+      for (size_t r : order) {
+        if (slots[r].jobs.empty() || tried_plans[r].SerializeAsString() == plans[r].SerializeAsString()) continue;
+        asked[r].mutable_plan_request()->set_again(true);
+        proto::PlanReply again;
+        if (plan_one(r, asked[r], round, true, again) == Planned::kStop) return result.aborted ? finish() : fail(plan_failure);
+        if (again.SerializeAsString() != plans[r].SerializeAsString()) {
+          return fail("rover " + names[r] + " did not plan again as before when round " + std::to_string(round) +
+                      " of the first plans was undone (a plan must be a function of its request)");
+        }
       }
     }
-    break;
+    if (!improved) break;
   }
   // What each rover holds from now on (the joint plan's intervals guided the first
   // plans only): the plans published in the plan order, each rover those before it.

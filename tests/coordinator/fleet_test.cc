@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -428,6 +429,63 @@ TEST(Dispatch, CentralIsNoWorseThanRoundRobinAndAuction) {
     EXPECT_LE(makespan[proto::TraceHeader::CENTRAL], makespan[proto::TraceHeader::ROUND_ROBIN] * 105 / 100) << "seed " << seed;
     EXPECT_LE(makespan[proto::TraceHeader::CENTRAL], makespan[proto::TraceHeader::AUCTION] * 105 / 100) << "seed " << seed;
   }
+}
+
+// The first plans' improvement rounds (coordinator/simulation.h): the fleet's planned
+// makespan is that of each rover's last plan, never above the first round's; a round
+// is kept only when it shortens it, and an undone one gives back the plans as before.
+TEST(FirstPlans, RoundsKeepOnlyWhatShortensTheFleetPlan) {
+  int tried = 0;
+  int kept = 0;
+  for (uint64_t seed : {1, 2, 3, 4, 5, 6}) {
+    for (Dispatch dispatch : {proto::TraceHeader::AUCTION, proto::TraceHeader::ROUND_ROBIN}) {
+      RunOptions options;
+      options.dispatch = dispatch;
+      options.plan_only = true;
+      const FleetRun run = RunFleet(Generated(3 + static_cast<int>(seed % 4), 12, seed), options);
+      ASSERT_FALSE(run.result.failed) << run.result.failure;
+      std::map<std::string, proto::PlanRecord> first;
+      std::map<std::string, proto::PlanRecord> now;       // each rover's plan, as the trace goes
+      std::map<std::string, proto::PlanRecord> at_start;  // as the current round began
+      std::set<int> rounds;
+      int round = 0;
+      auto same = [](proto::PlanRecord a, proto::PlanRecord b) {
+        a.clear_round();
+        a.clear_undo();
+        b.clear_round();
+        b.clear_undo();
+        return a.SerializeAsString() == b.SerializeAsString();
+      };
+      for (const proto::TraceRecord& record : run.records) {
+        if (!record.has_plan()) continue;
+        const proto::PlanRecord& plan = record.plan();
+        ASSERT_TRUE(plan.ok()) << plan.error();
+        if (plan.round() != round) {
+          round = plan.round();
+          at_start = now;
+          rounds.insert(round);
+        }
+        if (round == 0) first[plan.rover()] = plan;
+        if (plan.undo()) {
+          // An undone rover plans exactly as it had before the round.
+          ASSERT_TRUE(at_start.contains(plan.rover()));
+          EXPECT_TRUE(same(plan, at_start[plan.rover()])) << plan.rover() << " round " << round << " seed " << seed;
+        }
+        now[plan.rover()] = plan;
+      }
+      int64_t first_span = 0;
+      int64_t last_span = 0;
+      for (const auto& [rover, plan] : first) first_span = std::max(first_span, plan.makespan());
+      for (const auto& [rover, plan] : now) last_span = std::max(last_span, plan.makespan());
+      EXPECT_EQ(run.result.planned_makespan, last_span) << "seed " << seed;
+      EXPECT_LE(last_span, first_span) << "seed " << seed;
+      tried += static_cast<int>(rounds.size());
+      if (last_span < first_span) ++kept;
+    }
+  }
+  // The rounds do something on these fleets: some are tried, some shorten the plan.
+  EXPECT_GT(tried, 0);
+  EXPECT_GT(kept, 0);
 }
 
 // A rover disabled for good: its jobs not on board are auctioned again among the
