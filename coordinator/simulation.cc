@@ -714,11 +714,13 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
   // each around the reservations of those before it in the plan order, so the fleet's
   // plan never has two items on one facility at once. The auction's rovers plan in
   // decreasing order of the makespan they committed to (the bottleneck first, ties by
-  // rover order), the others in rover order. Then improvement rounds: the rover whose
-  // plan ends last, when it is not first already, moves to the front and every rover
-  // plans again in the new order; a round is kept only if the fleet's makespan goes
-  // down, else undone (the rovers it changed plan again as before: plans are a function
-  // of their requests). At most rovers - 1 rounds; each plan is traced with its round.
+  // rover order), the others in rover order. Then improvement rounds, each trying one
+  // order: the rover whose plan ends last moves to the front, else one place further
+  // back each round, up to just before where it is, and the rovers plan again in that
+  // order (one whose request is unchanged keeps its plan); a round is kept only if the
+  // fleet's makespan goes down, else undone (the rovers it changed plan again as before:
+  // plans are a function of their requests). At most 2 R rounds, R - 1 of them kept;
+  // each plan is traced with its round.
   std::vector<size_t> order(rovers);
   for (size_t r = 0; r < rovers; ++r) order[r] = r;
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return committed_makespan[a] > committed_makespan[b]; });

@@ -7,8 +7,8 @@
 ///
 /// Before the run, the first plans: the rovers plan one after another, each around the
 /// facility reservations of those before it, then improvement rounds move the rover
-/// whose plan ends last to the front while that shortens the fleet's makespan (see
-/// Run(); README, "--dispatch").
+/// whose plan ends last forward in that order while that shortens the fleet's makespan
+/// (see Run(); README, "--dispatch").
 ///
 /// Conservative lockstep: each cycle the host observes every rover, sends the
 /// observation to each agent that has news (reports, events, a changed facility or
