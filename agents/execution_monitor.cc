@@ -276,6 +276,10 @@ void ExecutionMonitor::MoveReservation(size_t ghost, Time from, Time to, std::st
   g.name = std::move(name);
 }
 
+void ExecutionMonitor::SetItemsNeverWait(bool never) { items_never_wait_ = never; }
+
+void ExecutionMonitor::SetPublishedArrivals(std::vector<Time> from) { published_arrivals_ = std::move(from); }
+
 void ExecutionMonitor::SplitEnergyGhost(size_t ghost, int64_t deficit, Time recharged) {
   GhostActivity& g = ghosts_[ghost];
   if (g.kind != GhostActivity::Kind::kEnergy || deficit <= 0) return;
@@ -409,7 +413,7 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
   // No item of this rover waits at a facility another rover has reserved: a process
   // there whose unload has not started begins as the unload ends (a delayed process
   // exactly its delay later: the item waits that long anyway).
-  std::vector<bool> reserved(catalog_->problem().facilities.size(), false);
+  std::vector<bool> reserved(catalog_->problem().facilities.size(), items_never_wait_);
   for (const GhostActivity& ghost : ghosts_) {
     if (ghost.kind == GhostActivity::Kind::kReservation && ghost.to > ghost.from) {
       reserved[static_cast<size_t>(ghost.facility)] = true;
@@ -424,6 +428,15 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
       }
       const Time wait = facts_[static_cast<size_t>(chain[k])].wait;
       model.AddConstraint(core::EndOf(chain[k - 1]), core::StartOf(chain[k]), wait, wait);
+    }
+  }
+  // An item does not reach a facility before the arrival this rover published there.
+  for (const std::vector<ActivityId>& chain : robot.job_activities) {
+    for (size_t k = 1; k < chain.size(); ++k) {
+      const size_t process = static_cast<size_t>(chain[k]);
+      const size_t unload = static_cast<size_t>(chain[k - 1]);
+      if (process >= published_arrivals_.size() || published_arrivals_[process] < 0 || facts_[unload].started) continue;
+      model.AddPrecedence(core::kOrigin, core::EndOf(chain[k - 1]), published_arrivals_[process]);
     }
   }
 

@@ -57,10 +57,11 @@ core::Status ReschedulingManager::Plan(const core::Model& model, const core::Sch
   solver.iflat.max_iterations = options_.plan_max_iterations;
   solver.chaining_above = options_.plan_chaining_above;
   solver.first_pass_max_steps = options_.plan_first_pass_max_steps;
-  // Without IFLAT's restarts for now: with them the plans change and two fleet tests
-  // fail (an executed facility overlap after a collision's repair, central above
-  // round-robin on one seed); the lead decides at the merge.
-  solver.robot_restart_after = 0;
+  // IFLAT's restarts on, its arm moves off for now: with them lab-single's plan loads
+  // two samples early, and its scripted capacity loss at 400 (lab-single-events) then finds
+  // both holders full: no repair exists (the fleet's figures with and without: README).
+  solver.robot_arm_move_probability = 0;
+  solver.robot_energy_bound_arm_move_probability = 0;
   const core::SolveResult result = core::Solve(model, solver);
   durations_ = DurationsOf(model);
   const bool take_hint = hint != nullptr && core::ValidateSchedule(model, *hint).valid &&

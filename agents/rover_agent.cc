@@ -122,27 +122,60 @@ bool RoverAgent::HoldReservations(const std::vector<proto::FacilityReservation>&
   return true;
 }
 
+std::vector<std::pair<core::ActivityId, core::ActivityId>> RoverAgent::FacilityVisits() const {
+  std::vector<std::pair<core::ActivityId, core::ActivityId>> out;
+  for (const std::vector<core::ActivityId>& chain : robot_.job_activities) {
+    for (size_t k = 1; k < chain.size(); ++k) {
+      const core::RobotActivity& info = robot_.activities[static_cast<size_t>(chain[k])];
+      if (info.kind == core::RobotActivityKind::kProcess && info.facility >= 0) out.emplace_back(chain[k - 1], chain[k]);
+    }
+  }
+  return out;
+}
+
+bool RoverAgent::ProcessesInArrivalOrder(const core::Schedule& schedule) const {
+  const std::vector<std::pair<core::ActivityId, core::ActivityId>> visits = FacilityVisits();
+  auto arrival = [&](core::ActivityId unload) {
+    return schedule.start[static_cast<size_t>(unload)] + model_.activities[static_cast<size_t>(unload)].duration;
+  };
+  for (const auto& [unload_a, a] : visits) {
+    for (const auto& [unload_b, b] : visits) {
+      if (robot_.activities[static_cast<size_t>(a)].facility != robot_.activities[static_cast<size_t>(b)].facility) continue;
+      if (arrival(unload_a) < arrival(unload_b) && schedule.start[static_cast<size_t>(a)] > schedule.start[static_cast<size_t>(b)]) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
 std::vector<proto::FacilityReservation> RoverAgent::CalcReservations() const {
   std::vector<proto::FacilityReservation> out;
   if (!planned_) return out;
   const core::Schedule& current = schedule();
-  for (const std::vector<core::ActivityId>& chain : robot_.job_activities) {
-    for (size_t k = 1; k < chain.size(); ++k) {
-      const core::RobotActivity& info = robot_.activities[static_cast<size_t>(chain[k])];
-      if (info.kind != core::RobotActivityKind::kProcess || info.facility < 0) continue;
-      const size_t unload = static_cast<size_t>(chain[k - 1]);
-      const size_t process = static_cast<size_t>(chain[k]);
-      const proto::ActivityRef ref = catalog_->RefOf(chain[k]);
-      proto::FacilityReservation& r = out.emplace_back();
-      r.set_facility(problem_.facilities[static_cast<size_t>(info.facility)].name);
-      r.set_rover(rover_name_);
-      r.set_job(ref.job());
-      r.set_operation(ref.index());
-      r.set_from(current.start[unload] + model_.activities[unload].duration);
-      r.set_to(current.start[process] + model_.activities[process].duration);
-    }
+  for (const auto& [unload, process] : FacilityVisits()) {
+    const core::RobotActivity& info = robot_.activities[static_cast<size_t>(process)];
+    const proto::ActivityRef ref = catalog_->RefOf(process);
+    proto::FacilityReservation& r = out.emplace_back();
+    r.set_facility(problem_.facilities[static_cast<size_t>(info.facility)].name);
+    r.set_rover(rover_name_);
+    r.set_job(ref.job());
+    r.set_operation(ref.index());
+    r.set_from(current.start[static_cast<size_t>(unload)] + model_.activities[static_cast<size_t>(unload)].duration);
+    r.set_to(current.start[static_cast<size_t>(process)] + model_.activities[static_cast<size_t>(process)].duration);
   }
   return out;
+}
+
+void RoverAgent::MarkPublished() {
+  if (!planned_) return;
+  const core::Schedule& current = schedule();
+  std::vector<Time> arrivals(static_cast<size_t>(catalog_->num_activities()), -1);
+  for (const auto& [unload, process] : FacilityVisits()) {
+    arrivals[static_cast<size_t>(process)] =
+        current.start[static_cast<size_t>(unload)] + model_.activities[static_cast<size_t>(unload)].duration;
+  }
+  monitor_->SetPublishedArrivals(std::move(arrivals));
 }
 
 core::Status RoverAgent::Plan(const std::vector<proto::PlannedActivity>& hint) {
@@ -168,6 +201,15 @@ core::Status RoverAgent::Plan(const std::vector<proto::PlannedActivity>& hint) {
   }
   core::Status planned = manager_->Plan(model_, hinted ? &*hinted : nullptr);
   if (!planned.ok()) return planned;
+  // A facility processes its items in arrival order (DESIGN.md, "Many rovers"): a plan
+  // in which one item waits there while a later one is processed would not run as
+  // planned. Then no item waits at any facility, and the plan is made again.
+  if (!ProcessesInArrivalOrder(manager_->schedule())) {
+    monitor_->SetItemsNeverWait(true);
+    model_ = monitor_->MakeModel(0, -1);
+    planned = manager_->Plan(model_, nullptr);
+    if (!planned.ok()) return planned;
+  }
   planned_ = true;
   const core::Schedule& schedule = manager_->schedule();
   report_.activities.clear();
