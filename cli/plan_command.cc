@@ -96,6 +96,8 @@ int RunFleetPlan(const PlanFlags& flags, const proto::Scenario& scenario, const 
   const core::ValidationReport report = core::ValidateSchedule(joint->model, schedule);
   std::cout << "fleet makespan " << makespan << "; " << result.auction_rounds << " auction rounds, " << result.bids
             << " bids, " << result.messages << " messages\n";
+  std::cout << "first plans: " << result.first_plan_rounds << " improvement rounds (" << result.first_plan_rounds_kept
+            << " kept), " << result.first_plans_in_rounds << " plans in them\n";
   std::cout << "valid    " << (report.valid ? "yes" : "NO") << " (the joint plan of all rovers)\n";
   for (const core::Violation& v : report.violations) std::cout << "  " << v.message << "\n";
   return report.valid ? 0 : 2;

@@ -48,6 +48,20 @@ void KeepWhatConcerns(proto::Observation& observation, const std::set<std::strin
 // What an agent needs to hear about (once KeepWhatConcerns has filtered it): anything
 // it senses that is not just time, pose or charge passing, or another rover's item
 // moving through a facility.
+// The improvement rounds of the first plans stop once they have made this many plans
+// per rover (Simulation::Run): a fleet of R rovers can try 2 R orders of up to R plans
+// each, hours at 64 rovers; 2-8 rovers never reach it.
+constexpr int64_t kRoundPlansPerRover = 16;
+
+// Whether two plan requests ask for the same plan (`again` aside).
+bool SameRequest(const proto::Envelope& a, const proto::Envelope& b) {
+  proto::Envelope x = a;
+  proto::Envelope y = b;
+  x.mutable_plan_request()->set_again(false);
+  y.mutable_plan_request()->set_again(false);
+  return x.SerializeAsString() == y.SerializeAsString();
+}
+
 bool HasNews(const proto::Observation& now, const proto::Observation* last) {
   if (last == nullptr || now.reports_size() > 0 || now.events_size() > 0) return true;
   if (now.carried() != last->carried() || now.capacity_now() != last->capacity_now() ||
@@ -725,9 +739,13 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
   for (size_t r = 0; r < rovers; ++r) order[r] = r;
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return committed_makespan[a] > committed_makespan[b]; });
   for (size_t r = 0; r < rovers; ++r) slots[r].done = slots[r].jobs.empty();
-  // Per rover: the request of its plan and the plan, as kept.
+  // Per rover: the request of its plan and the plan, as kept; and the request of the
+  // plan its agent holds, and that plan (a round not kept leaves the tried plans with
+  // the agents until they are asked for another: undone at the end, not per round).
   std::vector<proto::Envelope> asked(rovers);
   std::vector<proto::PlanReply> plans(rovers);
+  std::vector<proto::Envelope> sent(rovers);
+  std::vector<proto::PlanReply> held(rovers);
   enum class Planned { kDone, kRefused, kStop };
   std::string plan_failure;
   // One plan of rover r from `request`, traced; its reply goes to `into`.
@@ -780,13 +798,15 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
         }
         for (const proto::PlannedActivity& a : hints[r]) *plan->add_hint() = a;
       }
-      if (round > 0) {
-        // A rover whose plan request is the one it last planned from keeps that plan.
-        proto::Envelope previous = asked[r];
-        previous.mutable_plan_request()->set_again(true);
-        if (previous.SerializeAsString() == request.SerializeAsString()) continue;
+      // A rover asked for the plan it holds keeps it (no message).
+      if (round > 0 && SameRequest(request, sent[r])) {
+        into[r] = held[r];
+        continue;
       }
       const Planned done = plan_one(r, request, round, false, into[r]);
+      sent[r] = request;
+      held[r] = into[r];
+      if (round > 0) ++result.first_plans_in_rounds;
       if (done != Planned::kDone) return done;
     }
     return Planned::kDone;
@@ -800,10 +820,13 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     return result.aborted ? finish() : fail(plan_failure);
   }
   core::Time planned = fleet_makespan(plans);
-  // Rounds: each tries one order; at most 2 R of them, and R - 1 kept.
+  // Rounds: each tries one order; at most 2 R of them, R - 1 kept, and no round starts
+  // once the rounds have made kRoundPlansPerRover plans per rover (a count, not a time).
   const int max_rounds = 2 * static_cast<int>(rovers);
+  const int64_t plan_budget = kRoundPlansPerRover * static_cast<int64_t>(rovers);
   int round = 0;
-  for (int kept = 1; kept < static_cast<int>(rovers) && round < max_rounds; ++kept) {
+  auto may_try = [&] { return round < max_rounds && result.first_plans_in_rounds < plan_budget; };
+  for (int kept = 1; kept < static_cast<int>(rovers) && may_try(); ++kept) {
     size_t bottleneck = order.front();
     for (size_t r = 0; r < rovers; ++r) {
       if (plans[r].makespan() > plans[bottleneck].makespan()) bottleneck = r;
@@ -812,7 +835,7 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     bool improved = false;
     // The bottleneck moves to the front, else one place further back each round, up to
     // just before where it is.
-    for (size_t to = 0; to < at && round < max_rounds && !improved; ++to) {
+    for (size_t to = 0; to < at && may_try() && !improved; ++to) {
       ++round;
       std::vector<size_t> tried = order;
       tried.erase(tried.begin() + static_cast<std::ptrdiff_t>(at));
@@ -829,19 +852,22 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
         improved = true;
         continue;
       }
-      // Undone: the rovers whose plans the round changed plan again as before.
-      for (size_t r : order) {
-        if (slots[r].jobs.empty() || tried_plans[r].SerializeAsString() == plans[r].SerializeAsString()) continue;
-        asked[r].mutable_plan_request()->set_again(true);
-        proto::PlanReply again;
-        if (plan_one(r, asked[r], round, true, again) == Planned::kStop) return result.aborted ? finish() : fail(plan_failure);
-        if (again.SerializeAsString() != plans[r].SerializeAsString()) {
-          return fail("rover " + names[r] + " did not plan again as before when round " + std::to_string(round) +
-                      " of the first plans was undone (a plan must be a function of its request)");
-        }
-      }
     }
     if (!improved) break;
+    ++result.first_plan_rounds_kept;
+  }
+  result.first_plan_rounds = round;
+  // Undone: a rover whose agent holds a plan of a round not kept plans again as it was.
+  for (size_t r : order) {
+    if (slots[r].jobs.empty() || SameRequest(sent[r], asked[r])) continue;
+    proto::Envelope request = asked[r];
+    request.mutable_plan_request()->set_again(true);
+    proto::PlanReply again;
+    if (plan_one(r, request, round, true, again) == Planned::kStop) return result.aborted ? finish() : fail(plan_failure);
+    if (again.SerializeAsString() != plans[r].SerializeAsString()) {
+      return fail("rover " + names[r] + " did not plan again as before when the rounds of the first plans were "
+                  "undone (a plan must be a function of its request)");
+    }
   }
   // What each rover holds from now on (the joint plan's intervals guided the first
   // plans only): the plans published in the plan order, each rover those before it.

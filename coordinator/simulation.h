@@ -114,6 +114,11 @@ struct RunResult {
   /// Auction rounds held (at the start and for jobs given back) and bids computed.
   int auction_rounds = 0;
   int64_t bids = 0;
+  /// The first plans' improvement rounds tried and kept, and the plans they made
+  /// (Simulation::Run).
+  int first_plan_rounds = 0;
+  int first_plan_rounds_kept = 0;
+  int64_t first_plans_in_rounds = 0;
   /// Per rover, in rover order: the jobs dealt to it at the start.
   std::vector<std::vector<std::string>> dealt;
   /// Rovers disabled for good during the run.

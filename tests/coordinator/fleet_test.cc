@@ -444,9 +444,10 @@ TEST(FirstPlans, RoundsKeepOnlyWhatShortensTheFleetPlan) {
       options.plan_only = true;
       const FleetRun run = RunFleet(Generated(3 + static_cast<int>(seed % 4), 12, seed), options);
       ASSERT_FALSE(run.result.failed) << run.result.failure;
+      // Each rover's first plan, its plan as the trace goes, and as kept.
       std::map<std::string, proto::PlanRecord> first;
-      std::map<std::string, proto::PlanRecord> now;       // each rover's plan, as the trace goes
-      std::map<std::string, proto::PlanRecord> at_start;  // as the current round began
+      std::map<std::string, proto::PlanRecord> now;
+      std::map<std::string, proto::PlanRecord> held;
       std::set<int> rounds;
       int round = 0;
       auto same = [](proto::PlanRecord a, proto::PlanRecord b) {
@@ -456,27 +457,44 @@ TEST(FirstPlans, RoundsKeepOnlyWhatShortensTheFleetPlan) {
         b.clear_undo();
         return a.SerializeAsString() == b.SerializeAsString();
       };
+      auto span = [](const std::map<std::string, proto::PlanRecord>& plans) {
+        int64_t m = 0;
+        for (const auto& [rover, plan] : plans) m = std::max(m, plan.makespan());
+        return m;
+      };
+      // A round is kept when its plans (with those of the rovers it left alone)
+      // shorten the fleet's plan.
+      auto close_round = [&] {
+        if (round == 0 || span(now) < span(held)) held = now;
+      };
+      bool undoing = false;
       for (const proto::TraceRecord& record : run.records) {
         if (!record.has_plan()) continue;
         const proto::PlanRecord& plan = record.plan();
         ASSERT_TRUE(plan.ok()) << plan.error();
+        if (plan.undo()) {
+          // After the rounds, an undone rover plans exactly its kept plan again.
+          if (!undoing) close_round();
+          undoing = true;
+          ASSERT_TRUE(held.contains(plan.rover()));
+          EXPECT_TRUE(same(plan, held[plan.rover()])) << plan.rover() << " seed " << seed;
+          now[plan.rover()] = plan;
+          continue;
+        }
+        ASSERT_FALSE(undoing) << "a round's plan after the undone ones, seed " << seed;
         if (plan.round() != round) {
+          close_round();
           round = plan.round();
-          at_start = now;
           rounds.insert(round);
         }
         if (round == 0) first[plan.rover()] = plan;
-        if (plan.undo()) {
-          // An undone rover plans exactly as it had before the round.
-          ASSERT_TRUE(at_start.contains(plan.rover()));
-          EXPECT_TRUE(same(plan, at_start[plan.rover()])) << plan.rover() << " round " << round << " seed " << seed;
-        }
         now[plan.rover()] = plan;
       }
-      int64_t first_span = 0;
-      int64_t last_span = 0;
-      for (const auto& [rover, plan] : first) first_span = std::max(first_span, plan.makespan());
-      for (const auto& [rover, plan] : now) last_span = std::max(last_span, plan.makespan());
+      if (!undoing) close_round();
+      // Every agent ends with its kept plan.
+      for (const auto& [rover, plan] : held) EXPECT_TRUE(same(now[rover], plan)) << rover << " seed " << seed;
+      const int64_t first_span = span(first);
+      const int64_t last_span = span(held);
       EXPECT_EQ(run.result.planned_makespan, last_span) << "seed " << seed;
       EXPECT_LE(last_span, first_span) << "seed " << seed;
       tried += static_cast<int>(rounds.size());

@@ -46,7 +46,7 @@ TEST(TraceHash, LabSingleWithItsEventsFile) {
 
 TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "50b8224c988a8f15"); }
 
-TEST(TraceHash, LunarOxygenFleet) { EXPECT_EQ(HashOf(Load("lunar-oxygen-fleet")), "89441c31eea1a4fb"); }
+TEST(TraceHash, LunarOxygenFleet) { EXPECT_EQ(HashOf(Load("lunar-oxygen-fleet")), "6b175a5083ecede5"); }
 
 TEST(TraceHash, ThreeRoverGenerated) { EXPECT_EQ(HashOf(ThreeRovers()), "c3454c3a0fbb7249"); }
 
