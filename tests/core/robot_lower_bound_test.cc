@@ -93,7 +93,9 @@ TEST(RobotLowerBoundArm, VisitsOfASiteGrowAsTheCapacityShrinks) {
     const Time makespan = SolvedMakespan(problem);
     ASSERT_GT(makespan, 0) << capacity;
     EXPECT_GE(makespan, LowerBound(problem)) << capacity;
-    if (capacity == 6) EXPECT_EQ(makespan, 170);
+    if (capacity == 6) {
+      EXPECT_EQ(makespan, 170);
+    }
   }
 }
 
