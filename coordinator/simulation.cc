@@ -744,7 +744,7 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
   // the agents until they are asked for another: undone at the end, not per round).
   std::vector<proto::Envelope> asked(rovers);
   std::vector<proto::PlanReply> plans(rovers);
-  std::vector<proto::Envelope> sent(rovers);
+  std::vector<proto::Envelope> holds_from(rovers);
   std::vector<proto::PlanReply> held(rovers);
   enum class Planned { kDone, kRefused, kStop };
   std::string plan_failure;
@@ -799,15 +799,15 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
         for (const proto::PlannedActivity& a : hints[r]) *plan->add_hint() = a;
       }
       // A rover asked for the plan it holds keeps it (no message).
-      if (round > 0 && SameRequest(request, sent[r])) {
+      if (round > 0 && SameRequest(request, holds_from[r])) {
         into[r] = held[r];
         continue;
       }
       const Planned done = plan_one(r, request, round, false, into[r]);
-      sent[r] = request;
-      held[r] = into[r];
       if (round > 0) ++result.first_plans_in_rounds;
-      if (done != Planned::kDone) return done;
+      if (done != Planned::kDone) return done;  // a refused plan leaves the agent's as it was
+      holds_from[r] = request;
+      held[r] = into[r];
     }
     return Planned::kDone;
   };
@@ -859,7 +859,7 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
   result.first_plan_rounds = round;
   // Undone: a rover whose agent holds a plan of a round not kept plans again as it was.
   for (size_t r : order) {
-    if (slots[r].jobs.empty() || SameRequest(sent[r], asked[r])) continue;
+    if (slots[r].jobs.empty() || SameRequest(holds_from[r], asked[r])) continue;
     proto::Envelope request = asked[r];
     request.mutable_plan_request()->set_again(true);
     proto::PlanReply again;
