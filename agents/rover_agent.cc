@@ -133,11 +133,13 @@ std::vector<std::pair<core::ActivityId, core::ActivityId>> RoverAgent::FacilityV
   return out;
 }
 
+Time RoverAgent::ArrivalOf(const core::Schedule& schedule, core::ActivityId unload) const {
+  return schedule.start[static_cast<size_t>(unload)] + model_.activities[static_cast<size_t>(unload)].duration;
+}
+
 bool RoverAgent::ProcessesInArrivalOrder(const core::Schedule& schedule) const {
   const std::vector<std::pair<core::ActivityId, core::ActivityId>> visits = FacilityVisits();
-  auto arrival = [&](core::ActivityId unload) {
-    return schedule.start[static_cast<size_t>(unload)] + model_.activities[static_cast<size_t>(unload)].duration;
-  };
+  auto arrival = [&](core::ActivityId unload) { return ArrivalOf(schedule, unload); };
   for (const auto& [unload_a, a] : visits) {
     for (const auto& [unload_b, b] : visits) {
       if (robot_.activities[static_cast<size_t>(a)].facility != robot_.activities[static_cast<size_t>(b)].facility) continue;
@@ -161,7 +163,7 @@ std::vector<proto::FacilityReservation> RoverAgent::CalcReservations() const {
     r.set_rover(rover_name_);
     r.set_job(ref.job());
     r.set_operation(ref.index());
-    r.set_from(current.start[static_cast<size_t>(unload)] + model_.activities[static_cast<size_t>(unload)].duration);
+    r.set_from(ArrivalOf(current, unload));
     r.set_to(current.start[static_cast<size_t>(process)] + model_.activities[static_cast<size_t>(process)].duration);
   }
   return out;
@@ -172,8 +174,7 @@ void RoverAgent::MarkPublished() {
   const core::Schedule& current = schedule();
   std::vector<Time> arrivals(static_cast<size_t>(catalog_->num_activities()), -1);
   for (const auto& [unload, process] : FacilityVisits()) {
-    arrivals[static_cast<size_t>(process)] =
-        current.start[static_cast<size_t>(unload)] + model_.activities[static_cast<size_t>(unload)].duration;
+    arrivals[static_cast<size_t>(process)] = ArrivalOf(current, unload);
   }
   monitor_->SetPublishedArrivals(std::move(arrivals));
 }

@@ -145,6 +145,9 @@ class RoverAgent {
   /// Per process on a facility, in activity order: (the unload that brings its item,
   /// the process).
   std::vector<std::pair<core::ActivityId, core::ActivityId>> FacilityVisits() const;
+  /// When the item that `unload` brings reaches its facility in `schedule` (the
+  /// unload's end): a reservation's start, and the arrival order.
+  core::Time ArrivalOf(const core::Schedule& schedule, core::ActivityId unload) const;
   /// True when, at every facility, `schedule` processes this rover's items in the order
   /// they arrive (their unloads end).
   bool ProcessesInArrivalOrder(const core::Schedule& schedule) const;

@@ -45,12 +45,10 @@ void KeepWhatConcerns(proto::Observation& observation, const std::set<std::strin
   *observation.mutable_events() = std::move(events);
 }
 
-// What an agent needs to hear about (once KeepWhatConcerns has filtered it): anything
-// it senses that is not just time, pose or charge passing, or another rover's item
-// moving through a facility.
 // The improvement rounds of the first plans stop once they have made this many plans
 // per rover (Simulation::Run): a fleet of R rovers can try 2 R orders of up to R plans
-// each, hours at 64 rovers; 2-8 rovers never reach it.
+// each (unbounded, a 32-rover auction plan took 88 s instead of 31); below 8 rovers the
+// rounds cannot reach it.
 constexpr int64_t kRoundPlansPerRover = 16;
 
 // Whether two plan requests ask for the same plan (`again` aside).
@@ -62,6 +60,9 @@ bool SameRequest(const proto::Envelope& a, const proto::Envelope& b) {
   return x.SerializeAsString() == y.SerializeAsString();
 }
 
+// What an agent needs to hear about (once KeepWhatConcerns has filtered it): anything
+// it senses that is not just time, pose or charge passing, or another rover's item
+// moving through a facility.
 bool HasNews(const proto::Observation& now, const proto::Observation* last) {
   if (last == nullptr || now.reports_size() > 0 || now.events_size() > 0) return true;
   if (now.carried() != last->carried() || now.capacity_now() != last->capacity_now() ||
@@ -732,9 +733,10 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
   // order: the rover whose plan ends last moves to the front, else one place further
   // back each round, up to just before where it is, and the rovers plan again in that
   // order (one whose request is unchanged keeps its plan); a round is kept only if the
-  // fleet's makespan goes down, else undone (the rovers it changed plan again as before:
-  // plans are a function of their requests). At most 2 R rounds, R - 1 of them kept;
-  // each plan is traced with its round.
+  // fleet's makespan goes down. At most 2 R rounds, R - 1 of them kept, and none once the
+  // rounds have made kRoundPlansPerRover plans per rover. Rounds not kept are undone at
+  // the end: an agent left with a tried plan plans its kept one again (plans are a
+  // function of their requests). Each plan is traced with its round.
   std::vector<size_t> order(rovers);
   for (size_t r = 0; r < rovers; ++r) order[r] = r;
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return committed_makespan[a] > committed_makespan[b]; });

@@ -546,13 +546,6 @@ class SerialScheduler {
   std::map<std::tuple<int, int, int>, int> group_of_;
 };
 
-Time PointTime(const Model& model, const Schedule& schedule, PointId p) {
-  if (p == kOrigin) return 0;
-  const ActivityId a = ActivityOf(p);
-  const Time start = schedule.start[static_cast<size_t>(a)];
-  return IsStart(p) ? start : start + model.activities[static_cast<size_t>(a)].duration;
-}
-
 }  // namespace
 
 StatusOr<Schedule> MakeSerialSchedule(const Model& model, const ChainingOptions& options) {

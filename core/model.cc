@@ -4,6 +4,13 @@
 
 namespace roverloop::core {
 
+Time PointTime(const Model& model, const Schedule& schedule, PointId p) {
+  if (p == kOrigin) return 0;
+  const ActivityId a = ActivityOf(p);
+  const Time start = schedule.start[static_cast<size_t>(a)];
+  return IsStart(p) ? start : start + model.activities[static_cast<size_t>(a)].duration;
+}
+
 Time CalcHorizon(const Model& model) {
   if (model.horizon > 0) return model.horizon;
   Time horizon = 0;

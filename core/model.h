@@ -139,6 +139,9 @@ struct Schedule {
   Time makespan = 0;
 };
 
+/// The time of point `p` in `schedule` (a start per activity of `model`; the origin at 0).
+Time PointTime(const Model& model, const Schedule& schedule, PointId p);
+
 /// A horizon no schedule needs to exceed: the sum of durations, of positive minimum
 /// lags and of the largest setups; Model::horizon when it is set.
 Time CalcHorizon(const Model& model);

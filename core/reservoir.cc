@@ -7,12 +7,7 @@
 namespace roverloop::core {
 
 std::vector<Precedence> MakeReservoirPrecedences(const Model& model, const Schedule& schedule) {
-  auto time_of = [&](PointId p) {
-    if (p == kOrigin) return Time{0};
-    const ActivityId a = ActivityOf(p);
-    const Time start = schedule.start[static_cast<size_t>(a)];
-    return IsStart(p) ? start : start + model.activities[static_cast<size_t>(a)].duration;
-  };
+  auto time_of = [&](PointId p) { return PointTime(model, schedule, p); };
   std::vector<Precedence> out;
   std::vector<int> visits;
   std::vector<ReservoirEvent> events;

@@ -16,12 +16,6 @@
 namespace roverloop::core {
 namespace {
 
-Time PointTime(const Model& model, const Schedule& schedule, PointId p) {
-  if (p == kOrigin) return 0;
-  const Time start = schedule.start[static_cast<size_t>(ActivityOf(p))];
-  return IsStart(p) ? start : start + model.activities[static_cast<size_t>(ActivityOf(p))].duration;
-}
-
 bool Holds(const Model& model, const Schedule& schedule, const Precedence& p) {
   return PointTime(model, schedule, p.to) - PointTime(model, schedule, p.from) >= p.lag;
 }
