@@ -49,12 +49,7 @@ core::StatusOr<Insertion> PlanJobs(const core::RobotProblem& problem, int rover,
     core::StatusOr<core::PartialOrderSchedule> made = core::PartialOrderSchedule::Make(model);
     if (!made.ok()) return made.status();
     core::PartialOrderSchedule& pos = made.value();
-    if (posting != nullptr) {
-      const core::PointId points = model.num_points();
-      for (const core::Precedence& p : *posting) {
-        if (p.from != p.to && p.from < points && p.to < points) (void)pos.Post(p);
-      }
-    }
+    if (posting != nullptr) (void)pos.PostKept(*posting);
     if (core::RunEsta(pos, core::EstaOptions{}, nullptr).solved) {
       out.cost = CostOf(*robot, pos.EarliestSchedule());
       out.posted = pos.AllPosted();

@@ -72,29 +72,13 @@ core::Status ReschedulingManager::Plan(const core::Model& model, const core::Sch
   return core::Status();
 }
 
-int ReschedulingManager::Repost(core::PartialOrderSchedule& pos) const {
-  const core::PointId points = pos.model().num_points();
-  std::vector<core::Precedence> valid;
-  valid.reserve(kept_.size());
-  for (const core::Precedence& p : kept_) {
-    if (p.from != p.to && p.from < points && p.to < points) valid.push_back(p);
-  }
-  int dropped = static_cast<int>(kept_.size() - valid.size());
-  // Usually the new facts contradict none of them: all posted at once, propagated once.
-  if (pos.PostAll(valid)) return dropped;
-  // Otherwise one by one, in order: a precedence that the new facts (with the ones
-  // kept before it) contradict is dropped; ESTA re-levels its conflict.
-  for (const core::Precedence& p : valid) {
-    if (!pos.Post(p)) ++dropped;
-  }
-  return dropped;
-}
-
 core::StatusOr<bool> ReschedulingManager::Propagate(const core::Model& model) {
   core::StatusOr<core::PartialOrderSchedule> made = core::PartialOrderSchedule::Make(model);
   if (!made.ok()) return made.status();
   core::PartialOrderSchedule& pos = made.value();
-  Repost(pos);
+  // A kept ordering that the new facts contradict is dropped; the conflict check says
+  // whether the rest still levels every resource.
+  (void)pos.PostKept(kept_);
   if (!core::CalcResourceConflicts(pos, core::McsSampling::kLinear).empty()) return false;
   schedule_ = pos.EarliestSchedule();
   durations_ = DurationsOf(model);
@@ -150,7 +134,8 @@ RepairOutcome ReschedulingManager::RepairOnce(const core::Model& model, Time now
   std::vector<core::Precedence> candidate_kept;
   int64_t work = 0;
   if (strategy == RepairStrategy::kLocal) {
-    Repost(pos);
+    // A kept ordering that the new facts contradict is dropped; ESTA re-levels its conflict.
+    (void)pos.PostKept(kept_);
     const core::EstaResult esta = core::RunEsta(pos, core::EstaOptions{}, nullptr);
     work = esta.steps + pos.network().propagation_work();
     if (!esta.solved) return finish(false, work, "extended ESTA found no repair: " + esta.dead_end);

@@ -110,8 +110,6 @@ class ReschedulingManager {
  private:
   RepairOutcome RepairOnce(const core::Model& model, core::Time now, const std::string& cause,
                            RepairStrategy strategy);
-  /// Re-posts `kept_` on `pos`; returns how many could not be posted.
-  int Repost(core::PartialOrderSchedule& pos) const;
   /// The IFLAT solve used by the global strategy and after repairs.
   core::SolveResult SolveWithBudget(const core::Model& model, bool iflat) const;
 

@@ -52,6 +52,21 @@ bool PartialOrderSchedule::PostAll(std::span<const Precedence> precedences) {
   return true;
 }
 
+int PartialOrderSchedule::PostKept(std::span<const Precedence> precedences) {
+  const PointId points = model_->num_points();
+  std::vector<Precedence> valid;
+  valid.reserve(precedences.size());
+  for (const Precedence& p : precedences) {
+    if (p.from != p.to && p.from < points && p.to < points) valid.push_back(p);
+  }
+  int dropped = static_cast<int>(precedences.size() - valid.size());
+  if (PostAll(valid)) return dropped;
+  for (const Precedence& p : valid) {
+    if (!Post(p)) ++dropped;
+  }
+  return dropped;
+}
+
 void PartialOrderSchedule::Remember(const Precedence& precedence, EdgeId edge, int with) {
   if (static_cast<size_t>(edge) >= posted_of_edge_.size()) {
     posted_of_edge_.resize(static_cast<size_t>(edge) + 1, -1);

@@ -42,6 +42,12 @@ class PartialOrderSchedule {
   /// (TemporalNetwork::PostAll): the same as posting them one by one when together
   /// they are consistent. Returns false, changing nothing, when they are not.
   bool PostAll(std::span<const Precedence> precedences);
+  /// Posts precedences kept from another schedule of (a version of) this model, each a
+  /// group of its own, in order; one that names a point the model does not have, or
+  /// that the network (with those kept before it) cannot take, is dropped. All at once,
+  /// propagated once, when together they fit (the usual case); else one by one. The
+  /// result is that of posting them one by one. Returns how many were dropped.
+  int PostKept(std::span<const Precedence> precedences);
   /// Lowers the horizon (TemporalNetwork::TightenHorizon); false when it cannot be met.
   bool TightenHorizon(Time horizon) { return network_.TightenHorizon(horizon); }
   /// The network's change log (TemporalNetwork::LogChanges, TakeChanges).
