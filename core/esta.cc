@@ -183,6 +183,7 @@ struct Scratch {
   std::vector<ReservoirEvent> events;  // CollectReservoir: one reservoir's consumptions
   std::vector<CumulativeSweep> sweeps;  // per cumulative resource
   bool reuse_sweeps = false;            // EstaOptions::reuse_sweeps
+  bool skip_rows = false;  // EstaOptions::skip_unforced_rows, where capacity conflicts come first
   std::vector<int> peak_sets;           // CollectCumulative: one peak's sets, flat
   std::vector<int> peak_set_begin;
 };
@@ -341,6 +342,7 @@ class UnaryConflicts {
  public:
   UnaryConflicts(const UnaryResource& r, int index, const std::vector<Time>& largest_setup)
       : r_(&r), index_(index), largest_setup_(&largest_setup) {
+    for (Time setup : largest_setup) max_setup_ = std::max(max_setup_, setup);
     // The setups flat, by class, for the pair scan.
     if (r.has_setups()) {
       classes_ = r.setup_matrix.size();
@@ -353,6 +355,19 @@ class UnaryConflicts {
 
   // Every activity as moved (the first step, and after a retraction).
   void MoveAll() { fresh_ = true; }
+
+  // False when no pair of the resource can have a single feasible ordering: every
+  // latest start comes at least the largest setup after every earliest end, so every
+  // ordering keeps a slack >= 0. Reads the schedule, not the rows (which may be stale).
+  bool MayForce(const PartialOrderSchedule& pos) const {
+    Time latest_start = std::numeric_limits<Time>::max();
+    Time earliest_end = std::numeric_limits<Time>::min();
+    for (ActivityId a : r_->activities) {
+      latest_start = std::min(latest_start, pos.ub(StartOf(a)));
+      earliest_end = std::max(earliest_end, pos.lb(EndOf(a)));
+    }
+    return r_->activities.size() > 1 && latest_start - earliest_end - max_setup_ < 0;
+  }
 
   // Activity `i` (an index into the resource's activities) may have moved.
   void Moved(int i) {
@@ -606,6 +621,7 @@ class UnaryConflicts {
   const UnaryResource* r_;
   int index_;
   const std::vector<Time>* largest_setup_;
+  Time max_setup_ = 0;           // the largest of them
   bool fresh_ = true;
   bool touched_ = true;          // some row may have changed since the last full scan
   int best_ = -1;                // then: the first row of least rank, or -1: none
@@ -959,6 +975,33 @@ void CollectAll(const PartialOrderSchedule& pos, McsSampling sampling,
                 const std::vector<CumulativeBest>* cumulative = nullptr) {
   out.Clear();
   const Model& model = pos.model();
+  auto collect_cumulative = [&] {
+    for (size_t r = 0; r < model.cumulative_resources.size() && !out.settled(); ++r) {
+      if (cumulative != nullptr) {
+        const CumulativeBest& best = (*cumulative)[r];
+        if (best.any) {
+          out.AddRanked(CumulativeIndex(model, r), best.rank, best.options.data(),
+                        best.options.data() + best.options.size());
+        }
+        continue;
+      }
+      CollectCumulative(pos, model.cumulative_resources[r], CumulativeIndex(model, r), sampling,
+                        scratch, out);
+    }
+  };
+  // Where capacity conflicts rank just after forced ones (UrgencyOf's lookahead), a
+  // unary conflict comes before such a conflict only when it is forced. When none can
+  // be, the cumulative conflicts alone give the choice; the rows are not ranked, and
+  // the moves they missed are ranked at the next step that scans them. Otherwise the
+  // scan starts again in collection order, which decides ties.
+  if (unary != nullptr && out.rank == RankUrgency && scratch.skip_rows) {
+    collect_cumulative();
+    if (out.size() > 0 && out.best_rank <= kForced + 1 &&
+        std::none_of(unary->begin(), unary->end(), [&](const UnaryConflicts& u) { return u.MayForce(pos); })) {
+      return;
+    }
+    out.Clear();
+  }
   for (size_t r = 0; r < model.unary_resources.size() && !out.settled(); ++r) {
     if (unary != nullptr) {
       (*unary)[r].Collect(pos, out);
@@ -966,18 +1009,7 @@ void CollectAll(const PartialOrderSchedule& pos, McsSampling sampling,
       CollectUnary(pos, model.unary_resources[r], static_cast<int>(r), largest_setups[r], scratch, out);
     }
   }
-  for (size_t r = 0; r < model.cumulative_resources.size() && !out.settled(); ++r) {
-    if (cumulative != nullptr) {
-      const CumulativeBest& best = (*cumulative)[r];
-      if (best.any) {
-        out.AddRanked(CumulativeIndex(model, r), best.rank, best.options.data(),
-                      best.options.data() + best.options.size());
-      }
-      continue;
-    }
-    CollectCumulative(pos, model.cumulative_resources[r], CumulativeIndex(model, r), sampling,
-                      scratch, out);
-  }
+  collect_cumulative();
   // Reservoirs last, on a schedule whose resource orderings are settled, so that the
   // consumption order they simulate is the one that will be executed.
   if (out.size() > 0) return;
@@ -1173,6 +1205,10 @@ EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, P
   } log_scope(schedule);
   Scratch scratch;
   scratch.reuse_sweeps = options.reuse_sweeps;
+  // Only capacity conflicts of a capacity above one come first (UrgencyOf).
+  scratch.skip_rows = options.skip_unforced_rows && lookahead &&
+                      std::any_of(model.cumulative_resources.begin(), model.cumulative_resources.end(),
+                                  [](const CumulativeResource& r) { return r.capacity > 1; });
   ConflictSet conflicts;
   ConflictSet probe;
   std::vector<std::pair<Time, int>> ranked;  // (slack, option) of the chosen conflict

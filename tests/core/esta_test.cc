@@ -531,50 +531,87 @@ TEST(EstaProperty, PassPostsWhatAFullScanChoosesOnProfiles) {
   EXPECT_GT(steps, 2000);
 }
 
+// Random one-rover robot problems (3-12 jobs, 1-4 operations, capacity 1-4, half with
+// energy), each levelled at its own horizon and at 9/10 of the makespan a reference
+// pass reaches (where orderings are forced and passes dead-end): the default pass and
+// one with `reference` options must post the same precedences, in the same order, with
+// the same outcome. Returns the precedences posted, levelled and dead-end passes.
+struct PassCounts {
+  int64_t steps = 0;
+  int solved = 0;
+  int dead_ends = 0;
+};
+PassCounts ExpectDefaultPassPostsWhatReferencePosts(const EstaOptions& reference, int seeds) {
+  PassCounts counts;
+  for (uint64_t seed = 1; seed <= static_cast<uint64_t>(seeds); ++seed) {
+    Prng prng(Prng::DeriveSeed(seed, 19));
+    fleet_test::RandomFleetOptions options;
+    options.energy = prng.Bernoulli(0.5);
+    RobotProblem problem = fleet_test::MakeRandomProblem(seed, 1, static_cast<int>(prng.UniformInt(3, 12)),
+                                                         static_cast<int>(prng.UniformInt(1, 4)), options);
+    problem.rovers[0].capacity = static_cast<int>(prng.UniformInt(1, 4));
+    const StatusOr<RobotModel> robot = CompileRobotProblem(problem);
+    EXPECT_TRUE(robot.ok()) << robot.status().message();
+    if (!robot.ok()) return counts;
+    const StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(robot->model);
+    EXPECT_TRUE(made.ok()) << made.status().message();
+    if (!made.ok()) return counts;
+    for (bool tight : {false, true}) {
+      PartialOrderSchedule got_pos = *made;
+      if (tight) {
+        PartialOrderSchedule first = *made;
+        if (!RunEsta(first, reference, nullptr).solved) continue;
+        if (!got_pos.TightenHorizon(first.CalcMakespan() * 9 / 10)) continue;
+      }
+      PartialOrderSchedule expected_pos = got_pos;
+      const EstaResult a = RunEsta(got_pos, EstaOptions(), nullptr);
+      const EstaResult b = RunEsta(expected_pos, reference, nullptr);
+      EXPECT_EQ(a.solved, b.solved) << "seed " << seed << (tight ? ", tight" : "");
+      EXPECT_EQ(a.dead_end, b.dead_end) << "seed " << seed << (tight ? ", tight" : "");
+      const std::vector<Precedence> got = got_pos.AllPosted();
+      const std::vector<Precedence> expected = expected_pos.AllPosted();
+      EXPECT_EQ(got.size(), expected.size()) << "seed " << seed << (tight ? ", tight" : "");
+      if (got.size() != expected.size()) return counts;
+      for (size_t k = 0; k < got.size(); ++k) {
+        EXPECT_TRUE(got[k].from == expected[k].from && got[k].to == expected[k].to && got[k].lag == expected[k].lag)
+            << "seed " << seed << (tight ? ", tight" : "") << ", precedence " << k;
+        if (::testing::Test::HasFailure()) return counts;
+      }
+      counts.steps += a.steps;
+      counts.solved += a.solved;
+      counts.dead_ends += !a.solved;
+    }
+  }
+  return counts;
+}
+
 // The pass keeps each cumulative profile's peaks from step to step and sweeps again
 // only from where a use moved (EstaOptions::reuse_sweeps); sweeping every profile from
 // scratch at every step must post the same precedences, in the same order. Robot models
 // exercise both rankings that reuse a sweep: the most urgent conflict and the lookahead's
 // probe for a set with no feasible ordering after each arm ordering.
 TEST(EstaProperty, ReusedSweepsPostWhatSweepsFromScratchPost) {
-  int64_t steps = 0;
-  int solved = 0, dead_ends = 0;
-  for (uint64_t seed = 1; seed <= 120; ++seed) {
-    Prng prng(Prng::DeriveSeed(seed, 19));
-    fleet_test::RandomFleetOptions options;
-    options.energy = prng.Bernoulli(0.5);
-    RobotProblem problem = fleet_test::MakeRandomProblem(seed, 1, static_cast<int>(prng.UniformInt(3, 9)),
-                                                         static_cast<int>(prng.UniformInt(1, 3)), options);
-    problem.rovers[0].capacity = static_cast<int>(prng.UniformInt(1, 3));
-    const StatusOr<RobotModel> robot = CompileRobotProblem(problem);
-    ASSERT_TRUE(robot.ok()) << robot.status().message();
-    const StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(robot->model);
-    ASSERT_TRUE(made.ok()) << made.status().message();
-    PartialOrderSchedule reused = *made;
-    PartialOrderSchedule scratch = *made;
-    EstaOptions from_scratch;
-    from_scratch.reuse_sweeps = false;
-    const EstaResult a = RunEsta(reused, EstaOptions(), nullptr);
-    const EstaResult b = RunEsta(scratch, from_scratch, nullptr);
-    EXPECT_EQ(a.solved, b.solved) << "seed " << seed;
-    EXPECT_EQ(a.dead_end, b.dead_end) << "seed " << seed;
-    const std::vector<Precedence> got = reused.AllPosted();
-    const std::vector<Precedence> expected = scratch.AllPosted();
-    ASSERT_EQ(got.size(), expected.size()) << "seed " << seed;
-    for (size_t k = 0; k < got.size(); ++k) {
-      ASSERT_TRUE(got[k].from == expected[k].from && got[k].to == expected[k].to && got[k].lag == expected[k].lag)
-          << "seed " << seed << ", precedence " << k;
-    }
-    steps += a.steps;
-    solved += a.solved;
-    dead_ends += !a.solved;
-  }
-  // The family takes real steps and both outcomes (measured: 10703 precedences, 119
-  // levelled, 1 dead end; a sweep that resumes after a use's end moved, as if only its
-  // start counted, fails it).
-  EXPECT_GT(steps, 8000);
-  EXPECT_GT(solved, 100);
-  EXPECT_GT(dead_ends, 0);
+  EstaOptions from_scratch;
+  from_scratch.reuse_sweeps = false;
+  const PassCounts counts = ExpectDefaultPassPostsWhatReferencePosts(from_scratch, 150);
+  // The family takes real steps and both outcomes (measured: 36965 precedences, 144
+  // levelled, 149 dead ends; a sweep that resumes after a use's end moved, as if only
+  // its start counted, fails it).
+  EXPECT_GT(counts.steps, 30000);
+  EXPECT_GT(counts.solved, 120);
+  EXPECT_GT(counts.dead_ends, 100);
+}
+
+// Steps with a capacity conflict skip the unary rows when no unary ordering can be
+// forced (EstaOptions::skip_unforced_rows); ranking every row at every step must post
+// the same precedences, in the same order.
+TEST(EstaProperty, SkippedRowsPostWhatRankedRowsPost) {
+  EstaOptions every_row;
+  every_row.skip_unforced_rows = false;
+  const PassCounts counts = ExpectDefaultPassPostsWhatReferencePosts(every_row, 150);
+  EXPECT_GT(counts.steps, 30000);
+  EXPECT_GT(counts.solved, 120);
+  EXPECT_GT(counts.dead_ends, 100);
 }
 
 // The step limit stops a pass and says so.
