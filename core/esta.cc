@@ -354,19 +354,26 @@ class UnaryConflicts {
   }
 
   // Every activity as moved (the first step, and after a retraction).
-  void MoveAll() { fresh_ = true; }
+  void MoveAll() {
+    fresh_ = true;
+    extremes_known_ = false;
+  }
 
-  // False when no pair of the resource can have a single feasible ordering: every
-  // latest start comes at least the largest setup after every earliest end, so every
-  // ordering keeps a slack >= 0. Reads the schedule, not the rows (which may be stale).
-  bool MayForce(const PartialOrderSchedule& pos) const {
-    Time latest_start = std::numeric_limits<Time>::max();
-    Time earliest_end = std::numeric_limits<Time>::min();
-    for (ActivityId a : r_->activities) {
-      latest_start = std::min(latest_start, pos.ub(StartOf(a)));
-      earliest_end = std::max(earliest_end, pos.lb(EndOf(a)));
+  // False when no pair of the resource can have a single feasible ordering: the least
+  // latest start comes at least the largest setup after the largest earliest end, so
+  // every ordering keeps a slack >= 0. Between two MoveAll() the bounds only tighten
+  // (posting moves earliest times later and latest times earlier), so the two extremes
+  // are kept from the moves alone.
+  bool MayForce(const PartialOrderSchedule& pos) {
+    if (!extremes_known_ || fresh_) {
+      least_latest_start_ = std::numeric_limits<Time>::max();
+      largest_earliest_end_ = std::numeric_limits<Time>::min();
+      for (size_t i = 0; i < r_->activities.size(); ++i) Fold(Read(pos, i));
+      extremes_known_ = true;
+    } else {
+      for (int m : moved_) Fold(Read(pos, static_cast<size_t>(m)));
     }
-    return r_->activities.size() > 1 && latest_start - earliest_end - max_setup_ < 0;
+    return r_->activities.size() > 1 && least_latest_start_ - largest_earliest_end_ - max_setup_ < 0;
   }
 
   // Activity `i` (an index into the resource's activities) may have moved.
@@ -439,6 +446,10 @@ class UnaryConflicts {
     bool operator==(const Bounds&) const = default;
   };
 
+  void Fold(const Bounds& b) {
+    least_latest_start_ = std::min(least_latest_start_, b.latest_start);
+    largest_earliest_end_ = std::max(largest_earliest_end_, b.end);
+  }
   Time LargestSetup(size_t i) const { return largest_setup_->empty() ? 0 : (*largest_setup_)[i]; }
   Time Reach(size_t i) const { return now_[i].end + LargestSetup(i); }
   Bounds Read(const PartialOrderSchedule& pos, size_t i) const {
@@ -501,6 +512,7 @@ class UnaryConflicts {
       moved_flag_[i] = 0;
       const Bounds b = Read(pos, i);
       if (b == now_[i]) continue;
+      if (extremes_known_) Fold(b);
       changes_.push_back({now_[i].start, b.start});
       changed_rows_.push_back(static_cast<int>(i));
       touched_ = true;
@@ -622,6 +634,9 @@ class UnaryConflicts {
   int index_;
   const std::vector<Time>* largest_setup_;
   Time max_setup_ = 0;           // the largest of them
+  bool extremes_known_ = false;  // MayForce: the two below hold
+  Time least_latest_start_ = 0;
+  Time largest_earliest_end_ = 0;
   bool fresh_ = true;
   bool touched_ = true;          // some row may have changed since the last full scan
   int best_ = -1;                // then: the first row of least rank, or -1: none
@@ -965,6 +980,19 @@ void CollectReservoir(const PartialOrderSchedule& pos, const Reservoir& r, int i
   }
 }
 
+// False when no Minimal Critical Set of `r` can have a single feasible ordering (nor
+// none): every latest start of a use comes after every earliest end, so every ordering
+// of two uses keeps a slack >= 0.
+bool MayForce(const PartialOrderSchedule& pos, const CumulativeResource& r) {
+  Time latest_from = std::numeric_limits<Time>::max();
+  Time earliest_to = std::numeric_limits<Time>::min();
+  for (const ResourceUse& use : r.uses) {
+    latest_from = std::min(latest_from, pos.ub(use.from));
+    earliest_to = std::max(earliest_to, pos.lb(use.to));
+  }
+  return r.uses.size() > 1 && latest_from - earliest_to < 0;
+}
+
 // Every conflict into `out`; with `unary` (one per unary resource, for a ranked `out`),
 // the unary conflicts come from those trackers, and with `cumulative` (one per
 // cumulative resource, found by CumulativeDeadEnd on this very schedule, for an `out`
@@ -991,15 +1019,27 @@ void CollectAll(const PartialOrderSchedule& pos, McsSampling sampling,
   };
   // Where capacity conflicts rank just after forced ones (UrgencyOf's lookahead), a
   // unary conflict comes before such a conflict only when it is forced. When none can
-  // be, the cumulative conflicts alone give the choice; the rows are not ranked, and
-  // the moves they missed are ranked at the next step that scans them. Otherwise the
-  // scan starts again in collection order, which decides ties.
-  if (unary != nullptr && out.rank == RankUrgency && scratch.skip_rows) {
+  // be, the cumulative conflicts alone give the choice: the rows are not ranked (the
+  // moves they miss are ranked at the next step that scans them), and the sweep stops
+  // at the first conflict of that rank; only then is it checked that no capacity
+  // conflict could be forced, and if one could, the sweep runs again in full.
+  // Otherwise the scan starts again in collection order, which decides ties.
+  bool cumulative_clear = false;
+  if (unary != nullptr && out.rank == RankUrgency && scratch.skip_rows &&
+      std::none_of(unary->begin(), unary->end(), [&](UnaryConflicts& u) { return u.MayForce(pos); })) {
+    const Time least_rank = out.least_rank;
+    out.least_rank = std::max(least_rank, kForced + 1);
     collect_cumulative();
-    if (out.size() > 0 && out.best_rank <= kForced + 1 &&
-        std::none_of(unary->begin(), unary->end(), [&](const UnaryConflicts& u) { return u.MayForce(pos); })) {
-      return;
+    out.least_rank = least_rank;
+    if (out.size() > 0 && out.best_rank == kForced + 1 &&
+        std::any_of(model.cumulative_resources.begin(), model.cumulative_resources.end(),
+                    [&](const CumulativeResource& r) { return MayForce(pos, r); })) {
+      out.Clear();
+      collect_cumulative();
     }
+    if (out.size() > 0 && out.best_rank <= kForced + 1) return;
+    // No capacity conflict at all: the scan below need not look for one again.
+    cumulative_clear = out.size() == 0;
     out.Clear();
   }
   for (size_t r = 0; r < model.unary_resources.size() && !out.settled(); ++r) {
@@ -1009,7 +1049,7 @@ void CollectAll(const PartialOrderSchedule& pos, McsSampling sampling,
       CollectUnary(pos, model.unary_resources[r], static_cast<int>(r), largest_setups[r], scratch, out);
     }
   }
-  collect_cumulative();
+  if (!cumulative_clear) collect_cumulative();
   // Reservoirs last, on a schedule whose resource orderings are settled, so that the
   // consumption order they simulate is the one that will be executed.
   if (out.size() > 0) return;

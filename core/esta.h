@@ -41,8 +41,10 @@ struct EstaOptions {
   /// anchors the carried legs), skip the unary resources at a step with a capacity
   /// conflict when none of their orderings can be the only feasible one (every latest
   /// start at least the largest setup after every earliest end): only such an ordering
-  /// would come first. Off, every step ranks the unary rows: the reference that tests
-  /// hold this to. The decisions are the same either way.
+  /// would come first. When no capacity conflict can be forced either, the capacity
+  /// sweep stops at its first conflict. Off, every step ranks the unary rows and sweeps
+  /// every profile to its end: the reference that tests hold this to. The decisions
+  /// are the same either way.
   bool skip_unforced_rows = true;
   /// A wall-clock safety cap: the pass stops (unsolved, EstaResult::hit_time_limit)
   /// once this time has passed, checked at every step and during long conflict scans.

@@ -603,8 +603,10 @@ TEST(EstaProperty, ReusedSweepsPostWhatSweepsFromScratchPost) {
 }
 
 // Steps with a capacity conflict skip the unary rows when no unary ordering can be
-// forced (EstaOptions::skip_unforced_rows); ranking every row at every step must post
-// the same precedences, in the same order.
+// forced, and stop the capacity sweep at its first conflict when no capacity conflict
+// can be forced either (EstaOptions::skip_unforced_rows); ranking every row and
+// sweeping every profile at every step must post the same precedences, in the same
+// order. Either check taken as always false fails it.
 TEST(EstaProperty, SkippedRowsPostWhatRankedRowsPost) {
   EstaOptions every_row;
   every_row.skip_unforced_rows = false;
@@ -612,6 +614,41 @@ TEST(EstaProperty, SkippedRowsPostWhatRankedRowsPost) {
   EXPECT_GT(counts.steps, 30000);
   EXPECT_GT(counts.solved, 120);
   EXPECT_GT(counts.dead_ends, 100);
+  // In robot models a capacity conflict can be forced only where an arm ordering can
+  // (the legs begin and end at arm activities), so profiles with deadlines beside a
+  // free unary resource check the capacity side: random profiles of capacity 2-5 whose
+  // activities must end by a deadline, and a machine of two activities free until the
+  // horizon (the capacity check taken as always false fails here, at seed 7).
+  int64_t profile_steps = 0;
+  int differ = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    Model model = MakeRandomProfile(seed);
+    Prng prng(Prng::DeriveSeed(seed, 29));
+    for (ActivityId a = 0; a < static_cast<ActivityId>(model.activities.size()); ++a) {
+      model.AddConstraint(kOrigin, EndOf(a), 0, model.activities[static_cast<size_t>(a)].duration + prng.UniformInt(4, 16));
+    }
+    for (CumulativeResource& r : model.cumulative_resources) r.capacity = std::max<int64_t>(r.capacity, 2);
+    UnaryResource machine{"m", {}, {}, {}, {}};
+    for (int k = 0; k < 2; ++k) machine.activities.push_back(model.AddActivity("m" + std::to_string(k), 3));
+    model.unary_resources.push_back(machine);
+    model.horizon = 400;
+    const StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(model);
+    if (!made.ok()) continue;
+    PartialOrderSchedule got_pos = *made;
+    PartialOrderSchedule expected_pos = *made;
+    const EstaResult a = RunEsta(got_pos, EstaOptions(), nullptr);
+    const EstaResult b = RunEsta(expected_pos, every_row, nullptr);
+    EXPECT_EQ(a.solved, b.solved) << "profile seed " << seed;
+    const std::vector<Precedence> got = got_pos.AllPosted();
+    const std::vector<Precedence> expected = expected_pos.AllPosted();
+    ASSERT_EQ(got.size(), expected.size()) << "profile seed " << seed;
+    for (size_t k = 0; k < got.size(); ++k) {
+      differ += !(got[k].from == expected[k].from && got[k].to == expected[k].to && got[k].lag == expected[k].lag);
+    }
+    profile_steps += a.steps;
+  }
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(profile_steps, 1000);  // measured: 1455
 }
 
 // The step limit stops a pass and says so.
