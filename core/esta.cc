@@ -370,8 +370,9 @@ class UnaryConflicts {
       largest_earliest_end_ = std::numeric_limits<Time>::min();
       for (size_t i = 0; i < r_->activities.size(); ++i) Fold(Read(pos, i));
       extremes_known_ = true;
+      folded_ = moved_.size();
     } else {
-      for (int m : moved_) Fold(Read(pos, static_cast<size_t>(m)));
+      for (; folded_ < moved_.size(); ++folded_) Fold(Read(pos, static_cast<size_t>(moved_[folded_])));
     }
     return r_->activities.size() > 1 && least_latest_start_ - largest_earliest_end_ - max_setup_ < 0;
   }
@@ -487,6 +488,7 @@ class UnaryConflicts {
     partner_.assign(n, -1);
     moved_flag_.assign(n, 0);
     moved_.clear();
+    folded_ = 0;
     span_ = 0;
     for (size_t i = 0; i < n; ++i) {
       now_[i] = Read(pos, i);
@@ -524,6 +526,7 @@ class UnaryConflicts {
       log_.push_back({stamp_, static_cast<int>(i)});
     }
     moved_.clear();
+    folded_ = 0;
     // Only the positions the sort changed are laid again, and the rows whose bounds did.
     if (resort) Lay(Sort());
     for (int m : changed_rows_) row_[static_cast<size_t>(position_[static_cast<size_t>(m)])].bounds = now_[static_cast<size_t>(m)];
@@ -634,7 +637,8 @@ class UnaryConflicts {
   int index_;
   const std::vector<Time>* largest_setup_;
   Time max_setup_ = 0;           // the largest of them
-  bool extremes_known_ = false;  // MayForce: the two below hold
+  bool extremes_known_ = false;  // MayForce: the two below hold, for moved_[0, folded_)
+  size_t folded_ = 0;
   Time least_latest_start_ = 0;
   Time largest_earliest_end_ = 0;
   bool fresh_ = true;
