@@ -260,6 +260,56 @@ std::string ExecutionMonitor::Apply(const proto::Event& event) {
   return "";
 }
 
+// A capacity loss of `ghost.amount` over [from, to) is a use of that amount over the
+// ghost activity `id`. But the world only refuses a load while the rover carries the
+// capacity less the loss or more; it unloads nothing. So when the loss has begun (from
+// <= now) with more on board than is left, the ghost gives way to those items: of its
+// amount, the excess joins one unit at the end of each of the first unloads that bring
+// the load down to what is left (those items first, in job order, before the other
+// items on board then), and the rest holds from `from`. No load happens before then
+// (the profile is full), and after it the profile admits a load exactly when the world
+// does. A loss still to come is the plain use: the plan unloads down to what is left
+// before it begins, which the world allows too.
+void ExecutionMonitor::AddCapacityLoss(core::Model& model, size_t legs, ActivityId id, Time from, Time now,
+                                       const GhostActivity& ghost) const {
+  core::CumulativeResource& capacity =
+      model.cumulative_resources[static_cast<size_t>(catalog_->robot().capacity[0])];
+  std::vector<size_t> aboard;  // legs whose item is on board when the loss begins
+  int64_t carried = 0;
+  if (from <= now) {
+    for (size_t u = 0; u < legs; ++u) {
+      const core::ResourceUse& leg = capacity.uses[u];
+      const bool loaded = leg.from == core::kOrigin || (facts_[static_cast<size_t>(core::ActivityOf(leg.from))].started &&
+                                                        facts_[static_cast<size_t>(core::ActivityOf(leg.from))].start < from);
+      const ActivityFacts& unload = facts_[static_cast<size_t>(core::ActivityOf(leg.to))];
+      if (!loaded || (unload.done && unload.end <= from)) continue;
+      aboard.push_back(u);
+      carried += leg.amount;
+    }
+  }
+  const int64_t excess = std::clamp<int64_t>(carried + ghost.amount - capacity.capacity, 0, ghost.amount);
+  if (ghost.amount > excess) capacity.uses.push_back({core::StartOf(id), core::EndOf(id), ghost.amount - excess, ghost.name});
+  if (excess == 0) return;
+  // The items unloaded already come first, in the order they were; then job order.
+  std::stable_sort(aboard.begin(), aboard.end(), [&](size_t a, size_t b) {
+    const ActivityFacts& x = facts_[static_cast<size_t>(core::ActivityOf(capacity.uses[a].to))];
+    const ActivityFacts& y = facts_[static_cast<size_t>(core::ActivityOf(capacity.uses[b].to))];
+    if (x.done != y.done) return x.done;
+    return x.done && x.end < y.end;
+  });
+  size_t first = 0;  // aboard[0, first) give the excess way
+  for (int64_t given = 0; given < excess && first < aboard.size(); ++first) {
+    const int64_t unit = std::min(capacity.uses[aboard[first]].amount, excess - given);
+    given += unit;
+    capacity.uses.push_back({capacity.uses[aboard[first]].to, core::EndOf(id), unit, ghost.name});
+  }
+  for (size_t a = 0; a < first; ++a) {
+    for (size_t b = first; b < aboard.size(); ++b) {
+      model.AddPrecedence(capacity.uses[aboard[a]].to, core::StartOf(core::ActivityOf(capacity.uses[aboard[b]].to)));
+    }
+  }
+}
+
 void ExecutionMonitor::AddEnergyGhost(Time at, int64_t amount, std::string name) {
   ghosts_.push_back({GhostActivity::Kind::kEnergy, -1, at, at, amount, 0, std::move(name)});
 }
@@ -346,6 +396,8 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
   Time recharged = 0;
   std::vector<bool> covered;
   const std::vector<Placed> placed = PlaceReservations(ghosts_, absorbed, own, covered);
+  // The carried legs, before any ghost joins the capacity's uses.
+  const size_t legs = model.cumulative_resources[static_cast<size_t>(robot.capacity[0])].uses.size();
   // The energy ghosts' consumptions, listed before the mission's: the world applies a
   // loss before the commands of the same cycle, and the resource levelling blames the
   // later entry of a tie, which must be an arm activity it can delay (a loss is fixed).
@@ -367,8 +419,7 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
         model.unary_resources[static_cast<size_t>(ghost.facility)].activities.push_back(id);
         break;
       case GhostActivity::Kind::kCapacity:
-        model.cumulative_resources[static_cast<size_t>(robot.capacity[0])].uses.push_back(
-            {core::StartOf(id), core::EndOf(id), ghost.amount, ghost.name});
+        AddCapacityLoss(model, legs, id, from, now, ghost);
         break;
       case GhostActivity::Kind::kEnergy: {
         auto& consumptions = ghost_consumptions;
