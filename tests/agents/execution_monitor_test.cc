@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "core/solver.h"
+#include "core/validator.h"
 #include "tests/agents/fake_functional_layer.h"
 #include "tests/agents/mission_fixture.h"
 
@@ -301,6 +303,70 @@ TEST(ExecutionMonitorTest, AReservationPushedOntoAStartedProcessStartsAsItEnds) 
   EXPECT_EQ(HeldOnTheLab(m, model, 1), std::make_pair(core::Time{15}, core::Time{17}))
       << "the block no longer covers the breakdown: the lab holds it itself";
   EXPECT_TRUE(Schedulable(model, m.catalog.num_activities()));
+}
+
+}  // namespace
+}  // namespace roverloop::agents
+
+namespace roverloop::agents {
+namespace {
+
+// Three copies of the rock job (a, b, c) for a rover of capacity 2: a and b are loaded
+// by t = 20, when one holder jams over [20, 100). The world then refuses every load
+// until the rover carries nothing more than the one holder left, and unloads nothing.
+TEST(ExecutionMonitorTest, ACapacityLossGivesWayToWhatIsOnBoard) {
+  core::RobotProblem problem = MakeRockProblem();
+  problem.jobs = {{"a", 1, {{0, 6}}, 3}, {"b", 1, {{0, 6}}, 3}, {"c", 1, {{0, 6}}, 3}};
+  problem.rovers[0].capacity = 2;
+  const core::RobotModel robot = core::CompileRobotProblem(problem).value();
+  const ActivityCatalog catalog(problem, robot);
+  ExecutionMonitor monitor(catalog, "r1");
+  proto::Observation o;
+  o.set_time(20);
+  *o.add_reports() = Report(proto::ActionReport::LOAD_STARTED, 10, Ref("a", proto::ActivityRef::LOAD, 0));
+  *o.add_reports() = Report(proto::ActionReport::LOAD_DONE, 12, Ref("a", proto::ActivityRef::LOAD, 0));
+  *o.add_reports() = Report(proto::ActionReport::LOAD_STARTED, 12, Ref("b", proto::ActivityRef::LOAD, 0));
+  *o.add_reports() = Report(proto::ActionReport::LOAD_DONE, 14, Ref("b", proto::ActivityRef::LOAD, 0));
+  proto::Event loss;
+  loss.set_time(20);
+  loss.mutable_capacity_loss()->set_rover("r1");
+  loss.mutable_capacity_loss()->set_amount(1);
+  loss.mutable_capacity_loss()->set_from(20);
+  loss.mutable_capacity_loss()->set_to(100);
+  *o.add_events() = loss;
+  core::Schedule plan;
+  plan.start.assign(robot.activities.size(), 0);
+  const SenseResult sensed = monitor.Sense(o, robot.model, plan);
+  ASSERT_EQ(sensed.events.size(), 1u);
+  const core::Model model = monitor.MakeModel(20, -1);
+  // The loss holds nothing from 20 (both items on board fill what is left); its one
+  // unit joins at the end of a's unload, which comes before b's.
+  const core::ActivityId unload_a = robot.job_activities[0][1], unload_b = robot.job_activities[1][1];
+  const core::ActivityId load_c = robot.job_activities[2][0];
+  const core::ActivityId ghost = static_cast<core::ActivityId>(robot.activities.size());
+  const core::CumulativeResource& capacity = model.cumulative_resources[static_cast<size_t>(robot.capacity[0])];
+  int from_unload = 0, from_start = 0;
+  for (const core::ResourceUse& use : capacity.uses) {
+    if (use.to != core::EndOf(ghost)) continue;
+    from_unload += use.from == core::EndOf(unload_a) && use.amount == 1;
+    from_start += use.from == core::StartOf(ghost);
+  }
+  EXPECT_EQ(from_unload, 1);
+  EXPECT_EQ(from_start, 0);
+  bool a_first = false;
+  for (const core::TemporalConstraint& c : model.constraints) {
+    a_first = a_first || (c.from == core::EndOf(unload_a) && c.to == core::StartOf(unload_b) && c.lo == 0);
+  }
+  EXPECT_TRUE(a_first);
+  // A schedule exists; in it c is loaded only once b is unloaded or the loss is over.
+  core::SolverOptions options;
+  options.iflat.max_fail = 50;
+  const core::SolveResult solved = core::Solve(model, options);
+  ASSERT_TRUE(solved.found) << solved.message;
+  EXPECT_TRUE(core::ValidateSchedule(model, solved.schedule).valid);
+  const core::Time b_unloaded = solved.schedule.start[static_cast<size_t>(unload_b)] +
+                                model.activities[static_cast<size_t>(unload_b)].duration;
+  EXPECT_GE(solved.schedule.start[static_cast<size_t>(load_c)], std::min<core::Time>(b_unloaded, 100));
 }
 
 }  // namespace
