@@ -57,11 +57,6 @@ core::Status ReschedulingManager::Plan(const core::Model& model, const core::Sch
   solver.iflat.max_iterations = options_.plan_max_iterations;
   solver.chaining_above = options_.plan_chaining_above;
   solver.first_pass_max_steps = options_.plan_first_pass_max_steps;
-  // IFLAT's restarts on, its arm moves off for now: with them lab-single's plan loads
-  // two samples early, and its scripted capacity loss at 400 (lab-single-events) then finds
-  // both holders full: no repair exists (the fleet's figures with and without: README).
-  solver.robot_arm_move_probability = 0;
-  solver.robot_energy_bound_arm_move_probability = 0;
   const core::SolveResult result = core::Solve(model, solver);
   durations_ = DurationsOf(model);
   const bool take_hint = hint != nullptr && core::ValidateSchedule(model, *hint).valid &&

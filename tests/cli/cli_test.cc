@@ -310,7 +310,7 @@ TEST(CliView, WritesTheViewerOfARun) {
   EXPECT_EQ(written.find("/*ROVERLOOP_"), std::string::npos) << "a placeholder left in the page";
   const Outcome view = RunRoverloop({"view", (out / "trace.pb").string(), "--out", (out / "again.html").string()});
   EXPECT_EQ(view.exit_code, 0) << view.err;
-  EXPECT_EQ(view.out, "wrote " + (out / "again.html").string() + " (lab-single, 459 records)\n");
+  EXPECT_EQ(view.out, "wrote " + (out / "again.html").string() + " (lab-single, 443 records)\n");
   EXPECT_EQ(ReadAll(out / "again.html"), written);
   const Outcome nowhere = RunRoverloop({"view", (out / "trace.pb").string(), "--out", "/nonexistent/v.html"});
   EXPECT_EQ(nowhere.exit_code, 1);
@@ -396,7 +396,7 @@ TEST(CliJson, RunReport) {
   const nlohmann::json r = nlohmann::json::parse(ReadAll(out / "report.json"));
   EXPECT_EQ(r.at("total_jobs"), 6);
   EXPECT_EQ(r.at("completed_jobs"), 6);
-  EXPECT_EQ(r.at("makespan_planned"), 9667);
+  EXPECT_EQ(r.at("makespan_planned"), 8959);
   EXPECT_GE(r.at("makespan_actual").get<int64_t>(), r.at("makespan_planned").get<int64_t>());
   EXPECT_LE(r.at("lower_bound").get<int64_t>(), r.at("makespan_planned").get<int64_t>());
   ASSERT_FALSE(r.at("repairs").empty()) << "the events call for repairs";

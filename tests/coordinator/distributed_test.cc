@@ -60,7 +60,7 @@ TEST(Distributed, AgentProcessesGiveTheInProcessTraceHash) {
   ASSERT_TRUE(d.processes);
   const RunResult result = d.sim->Run(nullptr, *d.server);
   EXPECT_TRUE(result.completed) << result.failure;
-  EXPECT_EQ(result.trace_hash, "c3454c3a0fbb7249");  // tests/coordinator/trace_hash_test.cc
+  EXPECT_EQ(result.trace_hash, "5d3f80ae296d70d0");  // tests/coordinator/trace_hash_test.cc
   for (const AgentExit& exit : d.processes->WaitAll(std::chrono::seconds(20))) {
     EXPECT_TRUE(exit.exited && exit.exit_code == 0) << exit.Describe();
   }
@@ -78,7 +78,7 @@ TEST(Distributed, OneRoverOverTcpGivesTheStandaloneHash) {
   ASSERT_TRUE(d.processes);
   const RunResult result = d.sim->Run(nullptr, *d.server);
   EXPECT_TRUE(result.completed) << result.failure;
-  EXPECT_EQ(result.trace_hash, "f1ca7e7d32ca68f8");  // tests/coordinator/trace_hash_test.cc
+  EXPECT_EQ(result.trace_hash, "170f73ec45f4ed4a");  // tests/coordinator/trace_hash_test.cc
 }
 
 // Kills rover r2's agent process once its rover has been observed past t = 600; the

@@ -35,20 +35,20 @@ std::string HashOf(const proto::Scenario& scenario, const proto::EventScript* sc
   return result.trace_hash;
 }
 
-TEST(TraceHash, LabSingle) { EXPECT_EQ(HashOf(Load("lab-single")), "f1ca7e7d32ca68f8"); }
+TEST(TraceHash, LabSingle) { EXPECT_EQ(HashOf(Load("lab-single")), "170f73ec45f4ed4a"); }
 
 TEST(TraceHash, LabSingleWithItsEventsFile) {
   core::StatusOr<proto::EventScript> script =
       proto::LoadEventScriptFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto");
   ASSERT_TRUE(script.ok()) << script.status().message();
-  EXPECT_EQ(HashOf(Load("lab-single"), &*script), "aa27546faab1f1d4");
+  EXPECT_EQ(HashOf(Load("lab-single"), &*script), "fce925803b998d40");
 }
 
-TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "50b8224c988a8f15"); }
+TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "d94c5dcdd1b851ea"); }
 
-TEST(TraceHash, LunarOxygenFleet) { EXPECT_EQ(HashOf(Load("lunar-oxygen-fleet")), "6b175a5083ecede5"); }
+TEST(TraceHash, LunarOxygenFleet) { EXPECT_EQ(HashOf(Load("lunar-oxygen-fleet")), "10636e57d281e07a"); }
 
-TEST(TraceHash, ThreeRoverGenerated) { EXPECT_EQ(HashOf(ThreeRovers()), "c3454c3a0fbb7249"); }
+TEST(TraceHash, ThreeRoverGenerated) { EXPECT_EQ(HashOf(ThreeRovers()), "5d3f80ae296d70d0"); }
 
 // Lockstep: agents working in parallel change nothing, whatever the thread count.
 TEST(TraceHash, SameOnAThreadPoolOfAnySize) {
@@ -56,8 +56,8 @@ TEST(TraceHash, SameOnAThreadPoolOfAnySize) {
       proto::LoadEventScriptFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto");
   ASSERT_TRUE(script.ok()) << script.status().message();
   for (int threads : {1, 2, 4}) {
-    EXPECT_EQ(HashOf(Load("lab-single"), &*script, threads), "aa27546faab1f1d4") << threads << " threads";
-    EXPECT_EQ(HashOf(ThreeRovers(), nullptr, threads), "c3454c3a0fbb7249") << threads << " threads";
+    EXPECT_EQ(HashOf(Load("lab-single"), &*script, threads), "fce925803b998d40") << threads << " threads";
+    EXPECT_EQ(HashOf(ThreeRovers(), nullptr, threads), "5d3f80ae296d70d0") << threads << " threads";
   }
 }
 
