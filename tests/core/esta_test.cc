@@ -535,15 +535,14 @@ TEST(EstaProperty, PassPostsWhatAFullScanChoosesOnProfiles) {
 // energy), each levelled at its own horizon and at 9/10 of the makespan a reference
 // pass reaches (where orderings are forced and passes dead-end): the default pass and
 // one with `reference` options must post the same precedences, in the same order, with
-// the same outcome. Returns the precedences posted, levelled and dead-end passes.
-struct PassCounts {
-  int64_t steps = 0;
-  int solved = 0;
-  int dead_ends = 0;
-};
-PassCounts ExpectDefaultPassPostsWhatReferencePosts(const EstaOptions& reference, int seeds) {
-  PassCounts counts;
-  for (uint64_t seed = 1; seed <= static_cast<uint64_t>(seeds); ++seed) {
+// the same outcome; the family takes real steps and reaches both outcomes.
+void ExpectDefaultPassPostsWhatReferencePosts(const EstaOptions& reference) {
+  struct {
+    int64_t steps = 0;
+    int solved = 0;
+    int dead_ends = 0;
+  } counts;
+  for (uint64_t seed = 1; seed <= 150; ++seed) {
     Prng prng(Prng::DeriveSeed(seed, 19));
     fleet_test::RandomFleetOptions options;
     options.energy = prng.Bernoulli(0.5);
@@ -551,11 +550,9 @@ PassCounts ExpectDefaultPassPostsWhatReferencePosts(const EstaOptions& reference
                                                          static_cast<int>(prng.UniformInt(1, 4)), options);
     problem.rovers[0].capacity = static_cast<int>(prng.UniformInt(1, 4));
     const StatusOr<RobotModel> robot = CompileRobotProblem(problem);
-    EXPECT_TRUE(robot.ok()) << robot.status().message();
-    if (!robot.ok()) return counts;
+    ASSERT_TRUE(robot.ok()) << robot.status().message();
     const StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(robot->model);
-    EXPECT_TRUE(made.ok()) << made.status().message();
-    if (!made.ok()) return counts;
+    ASSERT_TRUE(made.ok()) << made.status().message();
     for (bool tight : {false, true}) {
       PartialOrderSchedule got_pos = *made;
       if (tight) {
@@ -570,19 +567,20 @@ PassCounts ExpectDefaultPassPostsWhatReferencePosts(const EstaOptions& reference
       EXPECT_EQ(a.dead_end, b.dead_end) << "seed " << seed << (tight ? ", tight" : "");
       const std::vector<Precedence> got = got_pos.AllPosted();
       const std::vector<Precedence> expected = expected_pos.AllPosted();
-      EXPECT_EQ(got.size(), expected.size()) << "seed " << seed << (tight ? ", tight" : "");
-      if (got.size() != expected.size()) return counts;
+      ASSERT_EQ(got.size(), expected.size()) << "seed " << seed << (tight ? ", tight" : "");
       for (size_t k = 0; k < got.size(); ++k) {
-        EXPECT_TRUE(got[k].from == expected[k].from && got[k].to == expected[k].to && got[k].lag == expected[k].lag)
+        ASSERT_TRUE(got[k].from == expected[k].from && got[k].to == expected[k].to && got[k].lag == expected[k].lag)
             << "seed " << seed << (tight ? ", tight" : "") << ", precedence " << k;
-        if (::testing::Test::HasFailure()) return counts;
       }
       counts.steps += a.steps;
       counts.solved += a.solved;
       counts.dead_ends += !a.solved;
     }
   }
-  return counts;
+  // Measured: 36965 precedences, 144 levelled, 149 dead ends.
+  EXPECT_GT(counts.steps, 30000);
+  EXPECT_GT(counts.solved, 120);
+  EXPECT_GT(counts.dead_ends, 100);
 }
 
 // The pass keeps each cumulative profile's peaks from step to step and sweeps again
@@ -593,13 +591,8 @@ PassCounts ExpectDefaultPassPostsWhatReferencePosts(const EstaOptions& reference
 TEST(EstaProperty, ReusedSweepsPostWhatSweepsFromScratchPost) {
   EstaOptions from_scratch;
   from_scratch.reuse_sweeps = false;
-  const PassCounts counts = ExpectDefaultPassPostsWhatReferencePosts(from_scratch, 150);
-  // The family takes real steps and both outcomes (measured: 36965 precedences, 144
-  // levelled, 149 dead ends; a sweep that resumes after a use's end moved, as if only
-  // its start counted, fails it).
-  EXPECT_GT(counts.steps, 30000);
-  EXPECT_GT(counts.solved, 120);
-  EXPECT_GT(counts.dead_ends, 100);
+  // A sweep that resumes after a use's end moved, as if only its start counted, fails it.
+  ExpectDefaultPassPostsWhatReferencePosts(from_scratch);
 }
 
 // Steps with a capacity conflict skip the unary rows when no unary ordering can be
@@ -610,10 +603,7 @@ TEST(EstaProperty, ReusedSweepsPostWhatSweepsFromScratchPost) {
 TEST(EstaProperty, SkippedRowsPostWhatRankedRowsPost) {
   EstaOptions every_row;
   every_row.skip_unforced_rows = false;
-  const PassCounts counts = ExpectDefaultPassPostsWhatReferencePosts(every_row, 150);
-  EXPECT_GT(counts.steps, 30000);
-  EXPECT_GT(counts.solved, 120);
-  EXPECT_GT(counts.dead_ends, 100);
+  ExpectDefaultPassPostsWhatReferencePosts(every_row);
   // In robot models a capacity conflict can be forced only where an arm ordering can
   // (the legs begin and end at arm activities), so profiles with deadlines beside a
   // free unary resource check the capacity side: random profiles of capacity 2-5 whose
