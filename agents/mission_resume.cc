@@ -88,6 +88,29 @@ core::StatusOr<ResumedProblem> MakeResumedProblem(const core::RobotProblem& full
         }
         travel.push_back(std::move(row));
         spend.push_back(std::move(energy_row));
+        // Its routes the same way, through the nearest site (the dispatcher drives them).
+        if (q < problem.routes.size()) {
+          auto& routes = problem.routes[q];
+          const core::Vec2 at_nearest(problem.sites[nearest].x, problem.sites[nearest].y);
+          auto through_nearest = [&](core::Route route, bool to_here) {
+            route.length_m += best;
+            route.drive_time += best / rs.speed;
+            if (to_here) {
+              route.via.push_back(at_nearest);
+            } else {
+              route.via.insert(route.via.begin(), at_nearest);
+            }
+            return route;
+          };
+          for (size_t s = 0; s < here; ++s) {
+            routes[s].push_back(s == nearest ? core::Route{} : through_nearest(routes[s][nearest], true));
+          }
+          std::vector<core::Route> out_of_here(here + 1);
+          for (size_t s = 0; s < here; ++s) {
+            if (s != nearest) out_of_here[s] = through_nearest(routes[nearest][s], false);
+          }
+          routes.push_back(std::move(out_of_here));
+        }
       }
       at = static_cast<int>(here);
     }

@@ -425,13 +425,19 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     proto::TraceRecord record;
   };
   std::vector<GiveBack> given_back;
-  // Takes from rover r the jobs it can no longer do: not delivered, item not on board.
+  // Whether rover r holds job j's item: its arm took it (as reported), or, reported or
+  // not yet, the item is on board or in the arm's hands (a load commanded this cycle).
+  auto holds = [&](size_t r, int j, const std::vector<world::ItemStatus>& items) {
+    return holder(j) == names[r] || items[static_cast<size_t>(j)].on_board == names[r] ||
+           world_->arm_job(static_cast<int>(r)) == j;
+  };
+  // Takes from rover r the jobs it can no longer do: not delivered, item not held by it.
   auto take_back = [&](size_t r) {
     const std::vector<world::ItemStatus> items = world_->items();
     std::vector<int> back;
     std::vector<int> kept;
     for (int j : slots[r].jobs) {
-      (!items[static_cast<size_t>(j)].delivered && holder(j) != names[r] ? back : kept).push_back(j);
+      (!items[static_cast<size_t>(j)].delivered && !holds(r, j, items) ? back : kept).push_back(j);
     }
     slots[r].SetJobs(std::move(kept), problem_);
     return back;
@@ -488,7 +494,7 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     record->set_rover(names[r]);
     const std::vector<world::ItemStatus> items = world_->items();
     for (int j : slot.jobs) {
-      if (!items[static_cast<size_t>(j)].delivered && holder(j) == names[r]) record->add_lost_jobs(job_name(j));
+      if (!items[static_cast<size_t>(j)].delivered && holds(r, j, items)) record->add_lost_jobs(job_name(j));
     }
     back.jobs = take_back(r);
     given_back.push_back(std::move(back));

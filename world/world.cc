@@ -457,6 +457,11 @@ bool World::driving(int rover) const {
   ROVERLOOP_CHECK(rover >= 0 && rover < rover_count());
   return impl_->rovers[static_cast<size_t>(rover)].driving;
 }
+int World::arm_job(int rover) const {
+  ROVERLOOP_CHECK(rover >= 0 && rover < rover_count());
+  const ArmAction& arm = impl_->rovers[static_cast<size_t>(rover)].arm;
+  return arm.active ? arm.job : -1;
+}
 const std::vector<PathPoint>& World::path(int rover) const {
   ROVERLOOP_CHECK(rover >= 0 && rover < rover_count());
   return impl_->rovers[static_cast<size_t>(rover)].path;

@@ -537,6 +537,72 @@ TEST(RoverDisabled, ItsJobsAreAuctionedAgainAndDelivered) {
   EXPECT_EQ((*again)->Run(nullptr).trace_hash, run.result.trace_hash);
 }
 
+// lunar-oxygen-fleet with its terrain: hauler1 is disabled at 4000 while driving to the
+// crater mine, and at 4278, one time unit into its load there (4277-4457).
+FleetRun RunLunarFleetDisabling(core::Time at) {
+  core::StatusOr<proto::Scenario> scenario =
+      proto::LoadScenarioFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lunar-oxygen-fleet.textproto");
+  EXPECT_TRUE(scenario.ok()) << scenario.status().message();
+  RunOptions options;
+  options.seed = scenario->seed();
+  proto::Event& e = options.events.emplace_back();
+  e.set_time(at);
+  e.mutable_rover_disabled()->set_rover("hauler1");
+  return RunFleet(*scenario, options);
+}
+
+// The others bid for its jobs from where they stand, mid-drive ones from a site of their
+// own: on ground with routes that site needs its routes too (it had none, and the
+// dispatcher read past the route table).
+TEST(RoverDisabled, RoversMidDriveOnTerrainTakeItsJobs) {
+  const FleetRun run = RunLunarFleetDisabling(4000);
+  EXPECT_TRUE(run.result.completed) << run.result.failure;
+  EXPECT_EQ(run.result.completed_jobs, 8);
+}
+
+// What the disabled rover holds is lost with it: an item its arm holds (lunar-oxygen-fleet
+// at 4278), and one whose load it began in the cycle before, which no report of its says
+// (a generated fleet of 4 rovers, r1 disabled at 1744 as it loads j10; before, j10 was
+// auctioned again and its new rover waited for the item until the run failed).
+const proto::RoverDisabledRecord* DisabledRecord(const FleetRun& run) {
+  for (const proto::TraceRecord& record : run.records) {
+    if (record.has_disabled()) return &record.disabled();
+  }
+  return nullptr;
+}
+TEST(RoverDisabled, WhatItHoldsIsLostWithIt) {
+  const FleetRun lunar = RunLunarFleetDisabling(4278);
+  const proto::RoverDisabledRecord* disabled = DisabledRecord(lunar);
+  ASSERT_NE(disabled, nullptr);
+  ASSERT_EQ(disabled->lost_jobs_size(), 1);
+  EXPECT_EQ(disabled->lost_jobs(0), "crater_batch2");
+  for (const proto::JobTransfer& t : disabled->transfers()) EXPECT_NE(t.job(), "crater_batch2");
+  EXPECT_TRUE(lunar.result.failure.empty()) << lunar.result.failure;
+  EXPECT_EQ(lunar.result.completed_jobs, 7);
+
+  proto::GeneratorOptions generator;
+  generator.family = proto::ScenarioFamily::kShared;
+  generator.rovers = 4;
+  generator.jobs = 16;
+  generator.facilities = 2;
+  generator.min_operations = 2;
+  generator.max_operations = 2;
+  generator.seed = 20;
+  RunOptions options;
+  options.seed = 20;
+  proto::Event& e = options.events.emplace_back();
+  e.set_time(1744);
+  e.mutable_rover_disabled()->set_rover("r1");
+  const FleetRun fleet = RunFleet(proto::MakeGeneratedScenario(generator), options);
+  disabled = DisabledRecord(fleet);
+  ASSERT_NE(disabled, nullptr);
+  std::vector<std::string> lost(disabled->lost_jobs().begin(), disabled->lost_jobs().end());
+  EXPECT_EQ(lost, (std::vector<std::string>{"j10", "j14"}));
+  for (const proto::JobTransfer& t : disabled->transfers()) EXPECT_NE(t.job(), "j10");
+  EXPECT_TRUE(fleet.result.failure.empty()) << fleet.result.failure;
+  EXPECT_EQ(fleet.result.completed_jobs, 14);
+}
+
 TEST(RoverDisabled, RandomCampaignsDrawThemButNeverTheLastRover) {
   proto::Scenario scenario = ThreeRovers();
   proto::RandomCampaign campaign;
