@@ -214,9 +214,10 @@ class World {
   int64_t battery_level(int rover) const;
   /// True while rover `rover` drives.
   bool driving(int rover) const;
-  /// The job whose item rover `rover`'s arm loads or unloads now (commanded, waiting out
-  /// a delay or acting), or -1.
+  /// The job whose item rover `rover`'s arm handles now (commanded, waiting out a delay,
+  /// acting, or stopped for good by the rover's disabling), or -1; and whether it loads.
   int arm_job(int rover) const;
+  bool arm_loads(int rover) const;
   /// Rover `rover`'s path: its position at the start of every drive and at the end of
   /// every time unit it drove, in time order.
   const std::vector<PathPoint>& path(int rover) const;
