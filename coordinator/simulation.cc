@@ -281,6 +281,24 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
       if (end) done.set_end(report.time());
     }
   };
+  // The rover whose arm holds job j's item now (a load started, the next unload not);
+  // empty when none.
+  auto holder = [&](int j) -> std::string {
+    auto it = history.find(problem_.jobs[static_cast<size_t>(j)].name);
+    if (it == history.end()) return "";
+    std::string rover;
+    int latest = -1;
+    for (const auto& [key, done] : it->second) {
+      if (done.activity().kind() == proto::ActivityRef::PROCESS) continue;
+      // Chain order: LOAD i sits at 3i, UNLOAD i at 3i - 2.
+      const int position = done.activity().kind() == proto::ActivityRef::LOAD ? 3 * key.second : 3 * key.second - 2;
+      if (position > latest) {
+        latest = position;
+        rover = done.activity().kind() == proto::ActivityRef::LOAD ? done.rover() : "";
+      }
+    }
+    return rover;
+  };
   std::vector<proto::Observation> state(rovers);
   // The facility reservations each rover's plan published (DESIGN.md, "Shared
   // facilities"), and what rover r is told of: every other rover's, in rover order.
@@ -407,14 +425,14 @@ RunResult Simulation::Run(const RecordSink& sink, AgentConnector& agents) {
     proto::TraceRecord record;
   };
   std::vector<GiveBack> given_back;
-  // Whether rover r keeps job j's item when it stops: the item is on board, or in its
-  // arm, whether or not a report has said so yet (a load commanded in the last cycle).
-  // A disabled rover's arm never lets go (world.h); a lost agent's rover finishes what
-  // its arm does, so an unload under way leaves the item at the site for another rover.
+  // Whether rover r keeps job j's item when it stops. A disabled rover keeps what is on
+  // board and what its arm handles, which it never lets go (world.h), whether or not a
+  // report has said so yet (a load commanded in its last cycle). A lost agent's rover
+  // finishes what its arm does, and may have it refused: it keeps what the reports say
+  // its arm took.
   auto holds = [&](size_t r, int j, const std::vector<world::ItemStatus>& items) {
-    const int rover = static_cast<int>(r);
-    return items[static_cast<size_t>(j)].on_board == names[r] ||
-           (world_->arm_job(rover) == j && (world_->arm_loads(rover) || slots[r].disabled));
+    if (!slots[r].disabled) return holder(j) == names[r];
+    return items[static_cast<size_t>(j)].on_board == names[r] || world_->arm_job(static_cast<int>(r)) == j;
   };
   // Takes from rover r the jobs it can no longer do: not delivered, item not held by it.
   auto take_back = [&](size_t r) {

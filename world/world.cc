@@ -461,10 +461,6 @@ int World::arm_job(int rover) const {
   ROVERLOOP_CHECK(rover >= 0 && rover < rover_count());
   return impl_->rovers[static_cast<size_t>(rover)].arm.job;  // -1 once the arm is idle
 }
-bool World::arm_loads(int rover) const {
-  ROVERLOOP_CHECK(rover >= 0 && rover < rover_count());
-  return impl_->rovers[static_cast<size_t>(rover)].arm.is_load;
-}
 const std::vector<PathPoint>& World::path(int rover) const {
   ROVERLOOP_CHECK(rover >= 0 && rover < rover_count());
   return impl_->rovers[static_cast<size_t>(rover)].path;

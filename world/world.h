@@ -215,9 +215,8 @@ class World {
   /// True while rover `rover` drives.
   bool driving(int rover) const;
   /// The job whose item rover `rover`'s arm handles now (commanded, waiting out a delay,
-  /// acting, or stopped for good by the rover's disabling), or -1; and whether it loads.
+  /// acting, or stopped for good by the rover's disabling), or -1.
   int arm_job(int rover) const;
-  bool arm_loads(int rover) const;
   /// Rover `rover`'s path: its position at the start of every drive and at the end of
   /// every time unit it drove, in time order.
   const std::vector<PathPoint>& path(int rover) const;
