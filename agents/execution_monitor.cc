@@ -270,18 +270,20 @@ std::string ExecutionMonitor::Apply(const proto::Event& event) {
 // (the profile is full), and after it the profile admits a load exactly when the world
 // does. A loss still to come is the plain use: the plan unloads down to what is left
 // before it begins, which the world allows too.
-void ExecutionMonitor::AddCapacityLoss(core::Model& model, size_t legs, ActivityId id, Time from, Time now,
+void ExecutionMonitor::AddCapacityLoss(core::Model& model, ActivityId id, Time from, Time now,
                                        const GhostActivity& ghost) const {
-  core::CumulativeResource& capacity =
-      model.cumulative_resources[static_cast<size_t>(catalog_->robot().capacity[0])];
+  const size_t index = static_cast<size_t>(catalog_->robot().capacity[0]);
+  core::CumulativeResource& capacity = model.cumulative_resources[index];
+  // The carried legs: the mission's uses, which the ghosts' follow.
+  const size_t legs = catalog_->robot().model.cumulative_resources[index].uses.size();
+  auto facts_of = [&](core::PointId p) -> const ActivityFacts& { return facts_[static_cast<size_t>(core::ActivityOf(p))]; };
   std::vector<size_t> aboard;  // legs whose item is on board when the loss begins
   int64_t carried = 0;
   if (from <= now) {
     for (size_t u = 0; u < legs; ++u) {
       const core::ResourceUse& leg = capacity.uses[u];
-      const bool loaded = leg.from == core::kOrigin || (facts_[static_cast<size_t>(core::ActivityOf(leg.from))].started &&
-                                                        facts_[static_cast<size_t>(core::ActivityOf(leg.from))].start < from);
-      const ActivityFacts& unload = facts_[static_cast<size_t>(core::ActivityOf(leg.to))];
+      const bool loaded = leg.from == core::kOrigin || (facts_of(leg.from).started && facts_of(leg.from).start < from);
+      const ActivityFacts& unload = facts_of(leg.to);
       if (!loaded || (unload.done && unload.end <= from)) continue;
       aboard.push_back(u);
       carried += leg.amount;
@@ -292,8 +294,8 @@ void ExecutionMonitor::AddCapacityLoss(core::Model& model, size_t legs, Activity
   if (excess == 0) return;
   // The items unloaded already come first, in the order they were; then job order.
   std::stable_sort(aboard.begin(), aboard.end(), [&](size_t a, size_t b) {
-    const ActivityFacts& x = facts_[static_cast<size_t>(core::ActivityOf(capacity.uses[a].to))];
-    const ActivityFacts& y = facts_[static_cast<size_t>(core::ActivityOf(capacity.uses[b].to))];
+    const ActivityFacts& x = facts_of(capacity.uses[a].to);
+    const ActivityFacts& y = facts_of(capacity.uses[b].to);
     if (x.done != y.done) return x.done;
     return x.done && x.end < y.end;
   });
@@ -396,8 +398,6 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
   Time recharged = 0;
   std::vector<bool> covered;
   const std::vector<Placed> placed = PlaceReservations(ghosts_, absorbed, own, covered);
-  // The carried legs, before any ghost joins the capacity's uses.
-  const size_t legs = model.cumulative_resources[static_cast<size_t>(robot.capacity[0])].uses.size();
   // The energy ghosts' consumptions, listed before the mission's: the world applies a
   // loss before the commands of the same cycle, and the resource levelling blames the
   // later entry of a tie, which must be an arm activity it can delay (a loss is fixed).
@@ -419,7 +419,7 @@ core::Model ExecutionMonitor::MakeModel(Time now, ActivityId committed) const {
         model.unary_resources[static_cast<size_t>(ghost.facility)].activities.push_back(id);
         break;
       case GhostActivity::Kind::kCapacity:
-        AddCapacityLoss(model, legs, id, from, now, ghost);
+        AddCapacityLoss(model, id, from, now, ghost);
         break;
       case GhostActivity::Kind::kEnergy: {
         auto& consumptions = ghost_consumptions;

@@ -156,9 +156,9 @@ class ExecutionMonitor {
   core::ActivityId Resolve(const proto::ActionReport& report) const;
   /// Applies one event; returns its description when it changed the model, else "".
   std::string Apply(const proto::Event& event);
-  /// Adds capacity-loss ghost `ghost` (activity `id`, from `from`) to `model`, whose
-  /// first `legs` capacity uses are the carried legs (MakeModel at `now`).
-  void AddCapacityLoss(core::Model& model, size_t legs, core::ActivityId id, core::Time from, core::Time now,
+  /// Adds capacity-loss ghost `ghost` (activity `id`, from `from`) to `model` (MakeModel
+  /// at `now`).
+  void AddCapacityLoss(core::Model& model, core::ActivityId id, core::Time from, core::Time now,
                        const GhostActivity& ghost) const;
 
   const ActivityCatalog* catalog_;

@@ -19,6 +19,7 @@ struct Precedence {
   PointId from = kOrigin;
   PointId to = kOrigin;
   Time lag = 0;
+  bool operator==(const Precedence&) const = default;
 };
 
 class PartialOrderSchedule {

@@ -531,6 +531,24 @@ TEST(EstaProperty, PassPostsWhatAFullScanChoosesOnProfiles) {
   EXPECT_GT(steps, 2000);
 }
 
+// The default pass and one with `reference` options, each on a copy of `pos`: the same
+// outcome, and the same precedences in the same order. Returns the default pass's result.
+EstaResult ExpectSamePass(const PartialOrderSchedule& pos, const EstaOptions& reference, const std::string& label) {
+  PartialOrderSchedule got_pos = pos;
+  PartialOrderSchedule expected_pos = pos;
+  const EstaResult a = RunEsta(got_pos, EstaOptions(), nullptr);
+  const EstaResult b = RunEsta(expected_pos, reference, nullptr);
+  EXPECT_EQ(a.solved, b.solved) << label;
+  EXPECT_EQ(a.dead_end, b.dead_end) << label;
+  const std::vector<Precedence> got = got_pos.AllPosted();
+  const std::vector<Precedence> expected = expected_pos.AllPosted();
+  const auto differs = std::mismatch(got.begin(), got.end(), expected.begin(), expected.end());
+  EXPECT_TRUE(differs.first == got.end() && differs.second == expected.end())
+      << label << ": precedence " << (differs.first - got.begin()) << " differs (" << got.size() << " against "
+      << expected.size() << " posted)";
+  return a;
+}
+
 // Random one-rover robot problems (3-12 jobs, 1-4 operations, capacity 1-4, half with
 // energy), each levelled at its own horizon and at 9/10 of the makespan a reference
 // pass reaches (where orderings are forced and passes dead-end): the default pass and
@@ -554,24 +572,15 @@ void ExpectDefaultPassPostsWhatReferencePosts(const EstaOptions& reference) {
     const StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(robot->model);
     ASSERT_TRUE(made.ok()) << made.status().message();
     for (bool tight : {false, true}) {
-      PartialOrderSchedule got_pos = *made;
+      PartialOrderSchedule pos = *made;
       if (tight) {
         PartialOrderSchedule first = *made;
         if (!RunEsta(first, reference, nullptr).solved) continue;
-        if (!got_pos.TightenHorizon(first.CalcMakespan() * 9 / 10)) continue;
+        if (!pos.TightenHorizon(first.CalcMakespan() * 9 / 10)) continue;
       }
-      PartialOrderSchedule expected_pos = got_pos;
-      const EstaResult a = RunEsta(got_pos, EstaOptions(), nullptr);
-      const EstaResult b = RunEsta(expected_pos, reference, nullptr);
-      EXPECT_EQ(a.solved, b.solved) << "seed " << seed << (tight ? ", tight" : "");
-      EXPECT_EQ(a.dead_end, b.dead_end) << "seed " << seed << (tight ? ", tight" : "");
-      const std::vector<Precedence> got = got_pos.AllPosted();
-      const std::vector<Precedence> expected = expected_pos.AllPosted();
-      ASSERT_EQ(got.size(), expected.size()) << "seed " << seed << (tight ? ", tight" : "");
-      for (size_t k = 0; k < got.size(); ++k) {
-        ASSERT_TRUE(got[k].from == expected[k].from && got[k].to == expected[k].to && got[k].lag == expected[k].lag)
-            << "seed " << seed << (tight ? ", tight" : "") << ", precedence " << k;
-      }
+      const EstaResult a =
+          ExpectSamePass(pos, reference, "seed " + std::to_string(seed) + (tight ? ", tight" : ""));
+      if (::testing::Test::HasFailure()) return;
       counts.steps += a.steps;
       counts.solved += a.solved;
       counts.dead_ends += !a.solved;
@@ -610,7 +619,6 @@ TEST(EstaProperty, SkippedRowsPostWhatRankedRowsPost) {
   // activities must end by a deadline, and a machine of two activities free until the
   // horizon (the capacity check taken as always false fails here, at seed 7).
   int64_t profile_steps = 0;
-  int differ = 0;
   for (uint64_t seed = 1; seed <= 300; ++seed) {
     Model model = MakeRandomProfile(seed);
     Prng prng(Prng::DeriveSeed(seed, 29));
@@ -624,20 +632,8 @@ TEST(EstaProperty, SkippedRowsPostWhatRankedRowsPost) {
     model.horizon = 400;
     const StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(model);
     if (!made.ok()) continue;
-    PartialOrderSchedule got_pos = *made;
-    PartialOrderSchedule expected_pos = *made;
-    const EstaResult a = RunEsta(got_pos, EstaOptions(), nullptr);
-    const EstaResult b = RunEsta(expected_pos, every_row, nullptr);
-    EXPECT_EQ(a.solved, b.solved) << "profile seed " << seed;
-    const std::vector<Precedence> got = got_pos.AllPosted();
-    const std::vector<Precedence> expected = expected_pos.AllPosted();
-    ASSERT_EQ(got.size(), expected.size()) << "profile seed " << seed;
-    for (size_t k = 0; k < got.size(); ++k) {
-      differ += !(got[k].from == expected[k].from && got[k].to == expected[k].to && got[k].lag == expected[k].lag);
-    }
-    profile_steps += a.steps;
+    profile_steps += ExpectSamePass(*made, every_row, "profile seed " + std::to_string(seed)).steps;
   }
-  EXPECT_EQ(differ, 0);
   EXPECT_GT(profile_steps, 1000);  // measured: 1455
 }
 
