@@ -177,6 +177,7 @@ struct Scratch {
   std::vector<int> last_position;
   std::vector<uint8_t> gap;
   std::vector<uint8_t> may_cross;  // per cumulative resource (CumulativeDeadEnd)
+  std::vector<bool> may_bind;  // per cumulative resource (CalcCapacityMayBind); empty: all may
   std::set<std::vector<int>> seen_mcs;
   std::vector<int> mcs;
   std::vector<Precedence> options;  // CollectCumulative: one set's options
@@ -203,6 +204,12 @@ int64_t CumulativeCapacity(const Model& model, int resource) {
   const size_t r = static_cast<size_t>(resource) - model.unary_resources.size();
   return r < model.cumulative_resources.size() ? model.cumulative_resources[r].capacity : 0;
 }
+
+// Whether cumulative resource `r` can be over its capacity in some schedule (Scratch::may_bind).
+bool MayBind(const Scratch& scratch, size_t r) {
+  return r >= scratch.may_bind.size() || scratch.may_bind[r];
+}
+
 
 // Sorts `order` (a permutation of 0 .. n-1, or empty the first time) by `less`, a
 // strict total order: the result does not depend on where it starts. From the order
@@ -1009,6 +1016,7 @@ void CollectAll(const PartialOrderSchedule& pos, McsSampling sampling,
   const Model& model = pos.model();
   auto collect_cumulative = [&] {
     for (size_t r = 0; r < model.cumulative_resources.size() && !out.settled(); ++r) {
+      if (!MayBind(scratch, r)) continue;
       if (cumulative != nullptr) {
         const CumulativeBest& best = (*cumulative)[r];
         if (best.any) {
@@ -1037,7 +1045,10 @@ void CollectAll(const PartialOrderSchedule& pos, McsSampling sampling,
     out.least_rank = least_rank;
     if (out.size() > 0 && out.best_rank == kForced + 1 &&
         std::any_of(model.cumulative_resources.begin(), model.cumulative_resources.end(),
-                    [&](const CumulativeResource& r) { return MayForce(pos, r); })) {
+                    [&](const CumulativeResource& r) {
+                      return MayBind(scratch, static_cast<size_t>(&r - model.cumulative_resources.data())) &&
+                             MayForce(pos, r);
+                    })) {
       out.Clear();
       collect_cumulative();
     }
@@ -1091,6 +1102,8 @@ bool CumulativeDeadEnd(const PartialOrderSchedule& pos, McsSampling sampling, Sc
     }
   }
   for (size_t r = 0; r < model.cumulative_resources.size() && !probe.settled(); ++r) {
+    urgent[r].any = false;
+    if (!MayBind(scratch, r)) continue;
     CollectCumulative(pos, model.cumulative_resources[r], CumulativeIndex(model, r), sampling,
                       scratch, probe, &urgent[r]);
   }
@@ -1107,7 +1120,7 @@ bool CumulativeDeadEnd(const PartialOrderSchedule& pos, McsSampling sampling, Sc
   for (size_t ri = 0; ri < model.cumulative_resources.size(); ++ri) {
     const CumulativeResource& r = model.cumulative_resources[ri];
     const size_t n = r.uses.size();
-    if (!scratch.may_cross[ri]) continue;
+    if (!scratch.may_cross[ri] || !MayBind(scratch, ri)) continue;
     std::vector<int>& latest_first = scratch.latest_first[ri];
     auto must_overlap = [&](size_t a, size_t b) {
       const ResourceUse& x = r.uses[a];
@@ -1219,6 +1232,78 @@ const std::string& ResourceName(const Model& model, int resource) {
 
 }  // namespace
 
+// A search from each use's end along the model's constraints that keep their order
+// (minimum lags >= 0, durations) links it to the first unlinked use it reaches; at
+// most kSearch points each, since a missed link only weakens the proof.
+std::vector<bool> CalcCapacityMayBind(const Model& model) {
+  constexpr size_t kSearch = 256;
+  const size_t points = static_cast<size_t>(model.num_points());
+  std::vector<std::vector<PointId>> after(points);  // t(q) >= t(p) for q in after[p]
+  for (const TemporalConstraint& c : model.constraints) {
+    if (c.lo >= 0 && c.lo < kNoBound) after[static_cast<size_t>(c.from)].push_back(c.to);
+    if (c.hi <= 0 && c.hi > -kNoBound) after[static_cast<size_t>(c.to)].push_back(c.from);
+  }
+  for (ActivityId a = 0; a < static_cast<ActivityId>(model.activities.size()); ++a) {
+    after[static_cast<size_t>(StartOf(a))].push_back(EndOf(a));
+  }
+  std::vector<int> seen(points, -1);
+  int search = 0;
+  std::vector<PointId> queue;
+  // Visits the points at or after `from` (up to kSearch) until `stop` returns true.
+  auto search_from = [&](PointId from, auto stop) {
+    ++search;
+    queue.assign(1, from);
+    seen[static_cast<size_t>(from)] = search;
+    for (size_t head = 0; head < queue.size() && queue.size() <= kSearch; ++head) {
+      const PointId p = queue[head];
+      if (stop(p)) return true;
+      for (PointId q : after[static_cast<size_t>(p)]) {
+        if (seen[static_cast<size_t>(q)] == search) continue;
+        seen[static_cast<size_t>(q)] = search;
+        queue.push_back(q);
+      }
+    }
+    return false;
+  };
+  std::vector<bool> may_bind;
+  for (const CumulativeResource& r : model.cumulative_resources) {
+    const size_t n = r.uses.size();
+    std::vector<std::vector<int>> starting(points);  // uses by their start point
+    std::vector<uint8_t> ordered(n, 0);  // from <= to in every schedule: a chain member
+    for (size_t u = 0; u < n; ++u) {
+      const ResourceUse& use = r.uses[u];
+      ordered[u] = search_from(use.from, [&](PointId p) { return p == use.to; });
+      if (ordered[u]) starting[static_cast<size_t>(use.from)].push_back(static_cast<int>(u));
+    }
+    std::vector<int> next(n, -1), previous(n, -1);
+    for (size_t u = 0; u < n; ++u) {
+      if (!ordered[u]) continue;
+      search_from(r.uses[u].to, [&](PointId p) {
+        for (int v : starting[static_cast<size_t>(p)]) {
+          if (static_cast<size_t>(v) == u || previous[static_cast<size_t>(v)] >= 0) continue;
+          next[u] = v;
+          previous[static_cast<size_t>(v)] = static_cast<int>(u);
+          return true;
+        }
+        return false;
+      });
+    }
+    // A cycle of links would be uses that all start and end together (zero length):
+    // they hold nothing, and are left out with the chains' heads below.
+    int64_t bound = 0;
+    for (size_t u = 0; u < n; ++u) {
+      if (previous[u] >= 0) continue;
+      int64_t largest = 0;
+      for (int v = static_cast<int>(u); v >= 0; v = next[static_cast<size_t>(v)]) {
+        largest = std::max(largest, r.uses[static_cast<size_t>(v)].amount);
+      }
+      bound += largest;
+    }
+    may_bind.push_back(bound > r.capacity);
+  }
+  return may_bind;
+}
+
 std::vector<ResourceConflict> CalcResourceConflicts(const PartialOrderSchedule& schedule,
                                                     McsSampling sampling) {
   Scratch scratch;
@@ -1249,6 +1334,7 @@ EstaResult RunEsta(PartialOrderSchedule& schedule, const EstaOptions& options, P
   } log_scope(schedule);
   Scratch scratch;
   scratch.reuse_sweeps = options.reuse_sweeps;
+  if (options.skip_unbinding_resources) scratch.may_bind = CalcCapacityMayBind(model);
   // Only capacity conflicts of a capacity above one come first (UrgencyOf).
   scratch.skip_rows = options.skip_unforced_rows && lookahead &&
                       std::any_of(model.cumulative_resources.begin(), model.cumulative_resources.end(),

@@ -46,6 +46,10 @@ struct EstaOptions {
   /// every profile to its end: the reference that tests hold this to. The decisions
   /// are the same either way.
   bool skip_unforced_rows = true;
+  /// Skip the cumulative resources that CalcCapacityMayBind clears: no schedule can
+  /// hold them over their capacity. Off, their profiles are swept at every step: the
+  /// reference that tests hold this to. The decisions are the same either way.
+  bool skip_unbinding_resources = true;
   /// A wall-clock safety cap: the pass stops (unsolved, EstaResult::hit_time_limit)
   /// once this time has passed, checked at every step and during long conflict scans.
   /// A pass that hits it depends on the machine's speed.
@@ -78,6 +82,13 @@ struct ResourceConflict {
 /// nothing can) only when no other resource is in conflict.
 std::vector<ResourceConflict> CalcResourceConflicts(const PartialOrderSchedule& schedule,
                                                     McsSampling sampling);
+
+/// Per cumulative resource of `model`, whether some schedule could hold it over its
+/// capacity. False proves that none can: the model's own constraints order its uses
+/// into chains, each use ending no later than the next of its chain starts, whose
+/// largest amounts sum to at most the capacity (a chain holds it with one use at a
+/// time), as for a rover with as many holders as jobs. True may be a missed proof.
+std::vector<bool> CalcCapacityMayBind(const Model& model);
 
 /// Runs ESTA on `schedule` (which keeps the precedences posted). On a dead end the
 /// schedule keeps what was posted up to it; callers restore a copy. `prng` is used

@@ -549,28 +549,41 @@ EstaResult ExpectSamePass(const PartialOrderSchedule& pos, const EstaOptions& re
   return a;
 }
 
-// Random one-rover robot problems (3-12 jobs, 1-4 operations, capacity 1-4, half with
-// energy), each levelled at its own horizon and at 9/10 of the makespan a reference
-// pass reaches (where orderings are forced and passes dead-end): the default pass and
-// one with `reference` options must post the same precedences, in the same order, with
-// the same outcome; the family takes real steps and reaches both outcomes.
-void ExpectDefaultPassPostsWhatReferencePosts(const EstaOptions& reference) {
-  struct {
-    int64_t steps = 0;
-    int solved = 0;
-    int dead_ends = 0;
-  } counts;
+// The rover's capacity in the robot family below: 1-4, or as many holders as jobs or
+// one fewer (where CalcCapacityMayBind clears the capacity, or just cannot).
+enum class FamilyCapacity { kSmall, kNearJobs };
+struct FamilyCounts {
+  int64_t steps = 0;
+  int solved = 0;
+  int dead_ends = 0;
+};
+
+// Random one-rover robot problems (3-12 jobs, 1-4 operations, half with energy), each
+// levelled at its own horizon and at 9/10 of the makespan a reference pass reaches
+// (where orderings are forced and passes dead-end): the default pass and one with
+// `reference` options must post the same precedences, in the same order, with the
+// same outcome.
+FamilyCounts ExpectDefaultPassPostsWhatReferencePosts(const EstaOptions& reference,
+                                                      FamilyCapacity capacity = FamilyCapacity::kSmall) {
+  FamilyCounts counts;
   for (uint64_t seed = 1; seed <= 150; ++seed) {
     Prng prng(Prng::DeriveSeed(seed, 19));
     fleet_test::RandomFleetOptions options;
     options.energy = prng.Bernoulli(0.5);
-    RobotProblem problem = fleet_test::MakeRandomProblem(seed, 1, static_cast<int>(prng.UniformInt(3, 12)),
-                                                         static_cast<int>(prng.UniformInt(1, 4)), options);
-    problem.rovers[0].capacity = static_cast<int>(prng.UniformInt(1, 4));
+    const int jobs = static_cast<int>(prng.UniformInt(3, 12));
+    RobotProblem problem = fleet_test::MakeRandomProblem(seed, 1, jobs, static_cast<int>(prng.UniformInt(1, 4)), options);
+    problem.rovers[0].capacity = capacity == FamilyCapacity::kSmall ? static_cast<int>(prng.UniformInt(1, 4))
+                                                                    : jobs - static_cast<int>(seed % 2);
     const StatusOr<RobotModel> robot = CompileRobotProblem(problem);
-    ASSERT_TRUE(robot.ok()) << robot.status().message();
+    if (!robot.ok()) ADD_FAILURE() << robot.status().message();
+    if (!robot.ok()) return counts;
+    if (capacity == FamilyCapacity::kNearJobs) {
+      // Each job's legs follow each other: a holder per job is never short.
+      EXPECT_EQ(CalcCapacityMayBind(robot->model), std::vector<bool>{seed % 2 == 1}) << "seed " << seed;
+    }
     const StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(robot->model);
-    ASSERT_TRUE(made.ok()) << made.status().message();
+    if (!made.ok()) ADD_FAILURE() << made.status().message();
+    if (!made.ok()) return counts;
     for (bool tight : {false, true}) {
       PartialOrderSchedule pos = *made;
       if (tight) {
@@ -580,13 +593,18 @@ void ExpectDefaultPassPostsWhatReferencePosts(const EstaOptions& reference) {
       }
       const EstaResult a =
           ExpectSamePass(pos, reference, "seed " + std::to_string(seed) + (tight ? ", tight" : ""));
-      if (::testing::Test::HasFailure()) return;
+      if (::testing::Test::HasFailure()) return counts;
       counts.steps += a.steps;
       counts.solved += a.solved;
       counts.dead_ends += !a.solved;
     }
   }
-  // Measured: 36965 precedences, 144 levelled, 149 dead ends.
+  return counts;
+}
+
+// The family takes real steps and reaches both outcomes (measured with capacities
+// 1-4: 36965 precedences, 144 levelled, 149 dead ends).
+void ExpectRealFamily(const FamilyCounts& counts) {
   EXPECT_GT(counts.steps, 30000);
   EXPECT_GT(counts.solved, 120);
   EXPECT_GT(counts.dead_ends, 100);
@@ -601,7 +619,7 @@ TEST(EstaProperty, ReusedSweepsPostWhatSweepsFromScratchPost) {
   EstaOptions from_scratch;
   from_scratch.reuse_sweeps = false;
   // A sweep that resumes after a use's end moved, as if only its start counted, fails it.
-  ExpectDefaultPassPostsWhatReferencePosts(from_scratch);
+  ExpectRealFamily(ExpectDefaultPassPostsWhatReferencePosts(from_scratch));
 }
 
 // Steps with a capacity conflict skip the unary rows when no unary ordering can be
@@ -612,7 +630,7 @@ TEST(EstaProperty, ReusedSweepsPostWhatSweepsFromScratchPost) {
 TEST(EstaProperty, SkippedRowsPostWhatRankedRowsPost) {
   EstaOptions every_row;
   every_row.skip_unforced_rows = false;
-  ExpectDefaultPassPostsWhatReferencePosts(every_row);
+  ExpectRealFamily(ExpectDefaultPassPostsWhatReferencePosts(every_row));
   // In robot models a capacity conflict can be forced only where an arm ordering can
   // (the legs begin and end at arm activities), so profiles with deadlines beside a
   // free unary resource check the capacity side: random profiles of capacity 2-5 whose
@@ -635,6 +653,43 @@ TEST(EstaProperty, SkippedRowsPostWhatRankedRowsPost) {
     profile_steps += ExpectSamePass(*made, every_row, "profile seed " + std::to_string(seed)).steps;
   }
   EXPECT_GT(profile_steps, 1000);  // measured: 1455
+}
+
+// A rover with as many holders as jobs never fills them (CalcCapacityMayBind), so the
+// pass does not sweep its capacity (EstaOptions::skip_unbinding_resources); sweeping it
+// at every step must post the same precedences, in the same order. With one holder
+// fewer the capacity binds: a proof claimed there would skip its conflicts.
+TEST(EstaProperty, UnbindingCapacityPostsWhatSweptCapacityPosts) {
+  EstaOptions swept;
+  swept.skip_unbinding_resources = false;
+  const FamilyCounts counts = ExpectDefaultPassPostsWhatReferencePosts(swept, FamilyCapacity::kNearJobs);
+  // Measured: 68019 precedences, 152 levelled, 147 dead ends.
+  EXPECT_GT(counts.steps, 50000);
+  EXPECT_GT(counts.solved, 120);
+  EXPECT_GT(counts.dead_ends, 100);
+}
+
+// The proof follows the model's own orderings, either way a constraint states them,
+// and sums the largest amount of each chain.
+TEST(EstaCapacity, UsesInChainsNeverBind) {
+  Model model;
+  const ActivityId a = model.AddActivity("a", 5);
+  const ActivityId b = model.AddActivity("b", 5);
+  const ActivityId c = model.AddActivity("c", 5);
+  model.cumulative_resources.push_back({"r", 1, {{StartOf(a), EndOf(a), 1, ""}, {StartOf(b), EndOf(b), 1, ""}}});
+  EXPECT_EQ(CalcCapacityMayBind(model), std::vector<bool>{true});  // a and b may overlap
+  model.AddPrecedence(EndOf(a), StartOf(b), 0);
+  EXPECT_EQ(CalcCapacityMayBind(model), std::vector<bool>{false});
+  // c after b through a maximum lag (b ends at most 0 after c starts), with 2 units:
+  // one chain of largest amount 2.
+  model.cumulative_resources[0].uses.push_back({StartOf(c), EndOf(c), 2, ""});
+  model.AddConstraint(StartOf(c), EndOf(b), -kNoBound, 0);
+  EXPECT_EQ(CalcCapacityMayBind(model), std::vector<bool>{true});
+  model.cumulative_resources[0].capacity = 2;
+  EXPECT_EQ(CalcCapacityMayBind(model), std::vector<bool>{false});
+  // A negative minimum lag does not order: c may start before b ends.
+  model.constraints.back() = {EndOf(b), StartOf(c), -1, kNoBound};
+  EXPECT_EQ(CalcCapacityMayBind(model), std::vector<bool>{true});
 }
 
 // The step limit stops a pass and says so.
