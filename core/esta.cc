@@ -127,6 +127,9 @@ struct CumulativeSweep {
   };
   std::vector<Time> from;  // the uses' earliest starts and ends as swept (empty: never)
   std::vector<Time> to;
+  std::vector<int> by_start;  // the uses by earliest start, and by earliest end
+  std::vector<int> by_end;
+  std::vector<int> order;     // those that hold the resource, by earliest start
   std::vector<Peak> peaks;
   std::vector<int> members;       // each peak's members by decreasing demand
   std::vector<int> mcs_members;   // the sets' members, flat
@@ -740,26 +743,56 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
                        CumulativeBest* urgent = nullptr) {
   if (urgent != nullptr) urgent->any = false;
   const size_t n = r.uses.size();
-  auto& from = scratch.key_start;
-  auto& to = scratch.key_end;
-  from.resize(n);
-  to.resize(n);
-  for (size_t u = 0; u < n; ++u) {
-    from[u] = pos.lb(r.uses[u].from);
-    to[u] = pos.lb(r.uses[u].to);
+  // Ranked by RankUrgency or RankFeasible, a set's rank comes from its members' bounds
+  // (the slack of a before b is ub(b's start) - lb(a's end)), and its options are laid
+  // out only when it is kept.
+  const bool by_urgency = out.rank == RankUrgency;
+  const bool by_feasibility = out.rank == RankFeasible;
+  CumulativeSweep* sweep = nullptr;
+  if ((by_urgency || by_feasibility) && scratch.reuse_sweeps) {
+    const size_t slot = static_cast<size_t>(index) - pos.model().unary_resources.size();
+    if (scratch.sweeps.size() <= slot) scratch.sweeps.resize(slot + 1);
+    sweep = &scratch.sweeps[slot];
   }
-  std::vector<int>& sorted = SortedOf(scratch, index);
-  SortFromLast(sorted, n, [&](int a, int b) { return from[a] != from[b] ? from[a] < from[b] : a < b; });
-  auto& order = scratch.order;
-  order.clear();
-  for (int u : sorted) {
-    if (r.uses[u].amount > 0 && to[u] > from[u]) order.push_back(u);
+  // The uses' earliest starts and ends; with a sweep, those it swept are updated in
+  // place, and `moved` is the earliest time a use moved from or to: peaks before it
+  // stand, and when none moved, so do the orders.
+  std::vector<Time>& from = sweep != nullptr ? sweep->from : scratch.key_start;
+  std::vector<Time>& to = sweep != nullptr ? sweep->to : scratch.key_end;
+  Time moved = std::numeric_limits<Time>::min();
+  if (sweep != nullptr && from.size() == n) {
+    moved = std::numeric_limits<Time>::max();
+    for (size_t u = 0; u < n; ++u) {
+      const Time f = pos.lb(r.uses[u].from);
+      const Time t = pos.lb(r.uses[u].to);
+      if (f == from[u] && t == to[u]) continue;
+      moved = std::min({moved, f, t, from[u], to[u]});
+      from[u] = f;
+      to[u] = t;
+    }
+  } else {
+    from.resize(n);
+    to.resize(n);
+    for (size_t u = 0; u < n; ++u) {
+      from[u] = pos.lb(r.uses[u].from);
+      to[u] = pos.lb(r.uses[u].to);
+    }
   }
-  // The same uses by earliest end, to keep the demand of those active at each time.
+  // The uses that hold the resource by earliest start, and all of them by earliest
+  // end, to keep the demand of those active at each time.
+  std::vector<int>& sorted = sweep != nullptr ? sweep->by_start : SortedOf(scratch, index);
   if (scratch.sorted_end.size() <= static_cast<size_t>(index)) scratch.sorted_end.resize(static_cast<size_t>(index) + 1);
-  std::vector<int>& by_end = scratch.sorted_end[static_cast<size_t>(index)];
-  SortFromLast(by_end, n, [&](int a, int b) { return to[a] != to[b] ? to[a] < to[b] : a < b; });
-  scratch.seen_mcs.clear();
+  std::vector<int>& by_end = sweep != nullptr ? sweep->by_end : scratch.sorted_end[static_cast<size_t>(index)];
+  std::vector<int>& order = sweep != nullptr ? sweep->order : scratch.order;
+  if (moved != std::numeric_limits<Time>::max()) {
+    SortFromLast(sorted, n, [&](int a, int b) { return from[a] != from[b] ? from[a] < from[b] : a < b; });
+    order.clear();
+    for (int u : sorted) {
+      if (r.uses[u].amount > 0 && to[u] > from[u]) order.push_back(u);
+    }
+    SortFromLast(by_end, n, [&](int a, int b) { return to[a] != to[b] ? to[a] < to[b] : a < b; });
+  }
+  if (!out.rank) scratch.seen_mcs.clear();
   auto by_demand = [&](int a, int b) {
     return r.uses[a].amount != r.uses[b].amount ? r.uses[a].amount > r.uses[b].amount : a < b;
   };
@@ -773,11 +806,6 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
       }
     }
   };
-  // Ranked by RankUrgency or RankFeasible, a set's rank comes from its members' bounds
-  // (the slack of a before b is ub(b's start) - lb(a's end)), and its options are laid
-  // out only when it is kept.
-  const bool by_urgency = out.rank == RankUrgency;
-  const bool by_feasibility = out.rank == RankFeasible;
   auto emit = [&](std::span<const int> mcs) {
     if (!by_urgency && !by_feasibility) {
       // A repeated set ranks as its first copy and so is never kept over it: only a
@@ -837,27 +865,8 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
   // last peak, which ranks as it, so it is skipped.
   auto& last_position = scratch.last_position;
   auto& gap = scratch.gap;
-  last_position.assign(n, -1);
-  CumulativeSweep* sweep = nullptr;
-  if ((by_urgency || by_feasibility) && scratch.reuse_sweeps) {
-    const size_t slot = static_cast<size_t>(index) - pos.model().unary_resources.size();
-    if (scratch.sweeps.size() <= slot) scratch.sweeps.resize(slot + 1);
-    sweep = &scratch.sweeps[slot];
-    // The earliest time a use moved from or to: peaks before it stand.
-    Time moved = std::numeric_limits<Time>::max();
-    if (sweep->from.size() != n) {
-      moved = std::numeric_limits<Time>::min();
-    } else {
-      for (size_t u = 0; u < n; ++u) {
-        if (from[u] == sweep->from[u] && to[u] == sweep->to[u]) continue;
-        moved = std::min({moved, from[u], to[u], sweep->from[u], sweep->to[u]});
-      }
-    }
-    sweep->from = from;
-    sweep->to = to;
-    if (moved != std::numeric_limits<Time>::max()) {
-      sweep->Truncate(moved);
-    }
+  if (sweep != nullptr) {
+    if (moved != std::numeric_limits<Time>::max()) sweep->Truncate(moved);
     for (const CumulativeSweep::Peak& p : sweep->peaks) {
       for (int m = p.mcs; m < p.mcs_end; ++m) {
         emit(sweep->Set(m));
@@ -865,6 +874,9 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
       }
     }
     if (sweep->complete) return;
+  }
+  last_position.assign(n, -1);
+  if (sweep != nullptr) {
     if (!sweep->peaks.empty()) {
       const CumulativeSweep::Peak& p = sweep->peaks.back();
       next = p.next;
