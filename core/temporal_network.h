@@ -106,8 +106,11 @@ class TemporalNetwork {
   };
   bool PropagateUpper(EdgeId e);
   bool PropagateLower(EdgeId e);
-  /// Drains queue_ forward; fails on a ub below its lb or on reaching `source`.
-  bool DrainUpper(PointId source);
+  /// Drains the points in queue_ (queued: in_queue_ set) along out arcs lowering ubs
+  /// (kUpper), or along in arcs raising lbs; fails on a bound past the other one or
+  /// on reaching `source` (a negative cycle through the new edge).
+  template <bool kUpper>
+  bool DrainQueue(PointId source);
   /// Relaxes the ubs forward, then the lbs backward, from the ends of the new `edges`;
   /// false on a ub below its lb or a point dequeued more than num_points() times in
   /// one direction (a negative cycle that misses the origin).
