@@ -373,23 +373,33 @@ class UnaryConflicts {
   // latest start comes at least the largest setup after the largest earliest end, so
   // every ordering keeps a slack >= 0. Between two MoveAll() the bounds only tighten
   // (posting moves earliest times later and latest times earlier), so the two extremes
-  // are kept from the moves alone.
+  // are kept from the moves alone (Moved).
   bool MayForce(const PartialOrderSchedule& pos) {
     if (!extremes_known_ || fresh_) {
       least_latest_start_ = std::numeric_limits<Time>::max();
       largest_earliest_end_ = std::numeric_limits<Time>::min();
-      for (size_t i = 0; i < r_->activities.size(); ++i) Fold(Read(pos, i));
+      for (size_t i = 0; i < r_->activities.size(); ++i) {
+        const Bounds b = Read(pos, i);
+        least_latest_start_ = std::min(least_latest_start_, b.latest_start);
+        largest_earliest_end_ = std::max(largest_earliest_end_, b.end);
+      }
       extremes_known_ = true;
-      folded_ = moved_.size();
-    } else {
-      for (; folded_ < moved_.size(); ++folded_) Fold(Read(pos, static_cast<size_t>(moved_[folded_])));
     }
     return r_->activities.size() > 1 && least_latest_start_ - largest_earliest_end_ - max_setup_ < 0;
   }
 
-  // Activity `i` (an index into the resource's activities) may have moved.
-  void Moved(int i) {
-    if (fresh_ || moved_flag_[static_cast<size_t>(i)]) return;
+  // Activity `i` (an index into the resource's activities) may have moved: the bounds
+  // of `p`, its start or its end, changed.
+  void Moved(const PartialOrderSchedule& pos, int i, PointId p) {
+    if (fresh_) return;
+    if (extremes_known_) {
+      if (IsStart(p)) {
+        least_latest_start_ = std::min(least_latest_start_, pos.ub(p));
+      } else {
+        largest_earliest_end_ = std::max(largest_earliest_end_, pos.lb(p));
+      }
+    }
+    if (moved_flag_[static_cast<size_t>(i)]) return;
     moved_flag_[static_cast<size_t>(i)] = 1;
     moved_.push_back(i);
   }
@@ -457,10 +467,6 @@ class UnaryConflicts {
     bool operator==(const Bounds&) const = default;
   };
 
-  void Fold(const Bounds& b) {
-    least_latest_start_ = std::min(least_latest_start_, b.latest_start);
-    largest_earliest_end_ = std::max(largest_earliest_end_, b.end);
-  }
   Time LargestSetup(size_t i) const { return largest_setup_->empty() ? 0 : (*largest_setup_)[i]; }
   Time Reach(size_t i) const { return now_[i].end + LargestSetup(i); }
   Bounds Read(const PartialOrderSchedule& pos, size_t i) const {
@@ -498,7 +504,6 @@ class UnaryConflicts {
     partner_.assign(n, -1);
     moved_flag_.assign(n, 0);
     moved_.clear();
-    folded_ = 0;
     span_ = 0;
     for (size_t i = 0; i < n; ++i) {
       now_[i] = Read(pos, i);
@@ -524,7 +529,6 @@ class UnaryConflicts {
       moved_flag_[i] = 0;
       const Bounds b = Read(pos, i);
       if (b == now_[i]) continue;
-      if (extremes_known_) Fold(b);
       changes_.push_back({now_[i].start, b.start});
       changed_rows_.push_back(static_cast<int>(i));
       touched_ = true;
@@ -536,7 +540,6 @@ class UnaryConflicts {
       log_.push_back({stamp_, static_cast<int>(i)});
     }
     moved_.clear();
-    folded_ = 0;
     // Only the positions the sort changed are laid again, and the rows whose bounds did.
     if (resort) Lay(Sort());
     for (int m : changed_rows_) row_[static_cast<size_t>(position_[static_cast<size_t>(m)])].bounds = now_[static_cast<size_t>(m)];
@@ -647,8 +650,7 @@ class UnaryConflicts {
   int index_;
   const std::vector<Time>* largest_setup_;
   Time max_setup_ = 0;           // the largest of them
-  bool extremes_known_ = false;  // MayForce: the two below hold, for moved_[0, folded_)
-  size_t folded_ = 0;
+  bool extremes_known_ = false;  // MayForce: the two below hold
   Time least_latest_start_ = 0;
   Time largest_earliest_end_ = 0;
   bool fresh_ = true;
@@ -706,7 +708,7 @@ class UnaryTrackers {
     for (PointId p : changed_) {
       if (p == kOrigin) continue;
       for (const auto& [r, i] : members_[static_cast<size_t>(ActivityOf(p))]) {
-        resources_[static_cast<size_t>(r)].Moved(i);
+        resources_[static_cast<size_t>(r)].Moved(pos, i, p);
       }
     }
   }
