@@ -218,12 +218,13 @@ bool MayBind(const Scratch& scratch, size_t r) {
 // strict total order: the result does not depend on where it starts. From the order
 // of the previous step an insertion sort costs the items that moved.
 // Returns the positions [first, last) that changed (all of them after a full sort).
+// With `from`, the items before it are in place and precede all the others.
 struct Span {
   size_t first = 0;
   size_t last = 0;
 };
 template <typename Less>
-Span SortFromLast(std::vector<int>& order, size_t n, Less less) {
+Span SortFromLast(std::vector<int>& order, size_t n, Less less, size_t from = 0) {
   if (order.size() != n) {
     order.resize(n);
     for (size_t i = 0; i < n; ++i) order[i] = static_cast<int>(i);
@@ -231,7 +232,7 @@ Span SortFromLast(std::vector<int>& order, size_t n, Less less) {
     return {0, n};
   }
   Span changed{n, 0};
-  for (size_t i = 1; i < n; ++i) {
+  for (size_t i = std::max<size_t>(from, 1); i < n; ++i) {
     const int item = order[i];
     if (!less(item, order[i - 1])) continue;
     size_t j = i;
@@ -375,7 +376,7 @@ class UnaryConflicts {
   // (posting moves earliest times later and latest times earlier), so the two extremes
   // are kept from the moves alone (Moved).
   bool MayForce(const PartialOrderSchedule& pos) {
-    if (!extremes_known_ || fresh_) {
+    if (!extremes_known_) {
       least_latest_start_ = std::numeric_limits<Time>::max();
       largest_earliest_end_ = std::numeric_limits<Time>::min();
       for (size_t i = 0; i < r_->activities.size(); ++i) {
@@ -391,7 +392,6 @@ class UnaryConflicts {
   // Activity `i` (an index into the resource's activities) may have moved: the bounds
   // of `p`, its start or its end, changed.
   void Moved(const PartialOrderSchedule& pos, int i, PointId p) {
-    if (fresh_) return;
     if (extremes_known_) {
       if (IsStart(p)) {
         least_latest_start_ = std::min(least_latest_start_, pos.ub(p));
@@ -399,7 +399,7 @@ class UnaryConflicts {
         largest_earliest_end_ = std::max(largest_earliest_end_, pos.lb(p));
       }
     }
-    if (moved_flag_[static_cast<size_t>(i)]) return;
+    if (fresh_ || moved_flag_[static_cast<size_t>(i)]) return;
     moved_flag_[static_cast<size_t>(i)] = 1;
     moved_.push_back(i);
   }
@@ -787,12 +787,22 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
   std::vector<int>& by_end = sweep != nullptr ? sweep->by_end : scratch.sorted_end[static_cast<size_t>(index)];
   std::vector<int>& order = sweep != nullptr ? sweep->order : scratch.order;
   if (moved != std::numeric_limits<Time>::max()) {
-    SortFromLast(sorted, n, [&](int a, int b) { return from[a] != from[b] ? from[a] < from[b] : a < b; });
-    order.clear();
-    for (int u : sorted) {
+    // The uses that start (end) before `moved` kept their times and precede the
+    // others, in the order they had: only the rest is sorted again.
+    const bool sorted_before = moved != std::numeric_limits<Time>::min() && sorted.size() == n && by_end.size() == n;
+    auto before = [&](const std::vector<int>& list, const std::vector<Time>& key) {
+      if (!sorted_before) return size_t{0};
+      return static_cast<size_t>(std::partition_point(list.begin(), list.end(), [&](int u) { return key[u] < moved; }) -
+                                 list.begin());
+    };
+    const size_t kept = before(sorted, from);
+    SortFromLast(sorted, n, [&](int a, int b) { return from[a] != from[b] ? from[a] < from[b] : a < b; }, kept);
+    order.resize(before(order, from));
+    for (size_t k = kept; k < n; ++k) {
+      const int u = sorted[k];
       if (r.uses[u].amount > 0 && to[u] > from[u]) order.push_back(u);
     }
-    SortFromLast(by_end, n, [&](int a, int b) { return to[a] != to[b] ? to[a] < to[b] : a < b; });
+    SortFromLast(by_end, n, [&](int a, int b) { return to[a] != to[b] ? to[a] < to[b] : a < b; }, before(by_end, to));
   }
   if (!out.rank) scratch.seen_mcs.clear();
   auto by_demand = [&](int a, int b) {

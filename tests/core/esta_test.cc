@@ -620,6 +620,25 @@ TEST(EstaProperty, ReusedSweepsPostWhatSweepsFromScratchPost) {
   from_scratch.reuse_sweeps = false;
   // A sweep that resumes after a use's end moved, as if only its start counted, fails it.
   ExpectRealFamily(ExpectDefaultPassPostsWhatReferencePosts(from_scratch));
+  // Uses that hold nothing (no amount, or no length) are in the sweep's orders but
+  // never in a peak: random profiles with one of each on every resource (a sweep that
+  // lost the holding uses before the earliest move fails here, at seed 1).
+  int64_t profile_steps = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    Model model = MakeRandomProfile(seed);
+    Prng prng(Prng::DeriveSeed(seed, 31));
+    const ActivityId instant = model.AddActivity("instant", 0);
+    model.AddPrecedence(kOrigin, StartOf(instant), prng.UniformInt(0, 8));
+    for (CumulativeResource& r : model.cumulative_resources) {
+      r.uses.push_back({StartOf(instant), EndOf(instant), 1, ""});
+      const ActivityId a = static_cast<ActivityId>(prng.UniformInt(0, static_cast<int64_t>(model.activities.size()) - 2));
+      r.uses.push_back({StartOf(a), EndOf(a), 0, ""});
+    }
+    const StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(model);
+    if (!made.ok()) continue;
+    profile_steps += ExpectSamePass(*made, from_scratch, "profile seed " + std::to_string(seed)).steps;
+  }
+  EXPECT_GT(profile_steps, 2000);  // measured: 2295
 }
 
 // Steps with a capacity conflict skip the unary rows when no unary ordering can be
