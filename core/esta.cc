@@ -1260,7 +1260,7 @@ const std::string& ResourceName(const Model& model, int resource) {
 // (minimum lags >= 0, durations) links it to the first unlinked use it reaches; at
 // most kSearch points each, since a missed link only weakens the proof.
 std::vector<bool> CalcCapacityMayBind(const Model& model) {
-  constexpr size_t kSearch = 256;
+  constexpr size_t kSearch = 32;
   const size_t points = static_cast<size_t>(model.num_points());
   std::vector<std::vector<PointId>> after(points);  // t(q) >= t(p) for q in after[p]
   for (const TemporalConstraint& c : model.constraints) {
