@@ -138,7 +138,8 @@ bool TemporalNetwork::DrainQueue(PointId source) {
         head = head == 0 ? slots - 1 : head - 1;
         ring_[head] = arc.point;
       } else {
-        ring_[(head + size) % slots] = arc.point;
+        const size_t tail = head + size;
+        ring_[tail < slots ? tail : tail - slots] = arc.point;
       }
       ++size;
     }
