@@ -887,16 +887,16 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
     }
     if (sweep->complete) return;
   }
+  // The sweep resumes from the state after the last peak kept (the positions are
+  // needed only from here on).
   last_position.assign(n, -1);
-  if (sweep != nullptr) {
-    if (!sweep->peaks.empty()) {
-      const CumulativeSweep::Peak& p = sweep->peaks.back();
-      next = p.next;
-      ended = p.ended;
-      demand = p.demand;
-      peak.assign(sweep->members.begin() + p.members, sweep->members.end());
-      for (size_t x = 0; x < peak.size(); ++x) last_position[static_cast<size_t>(peak[x])] = static_cast<int>(x);
-    }
+  if (sweep != nullptr && !sweep->peaks.empty()) {
+    const CumulativeSweep::Peak& p = sweep->peaks.back();
+    next = p.next;
+    ended = p.ended;
+    demand = p.demand;
+    peak.assign(sweep->members.begin() + p.members, sweep->members.end());
+    for (size_t x = 0; x < peak.size(); ++x) last_position[static_cast<size_t>(peak[x])] = static_cast<int>(x);
   }
   auto& mcs = scratch.mcs;
   for (size_t k = next; k < order.size(); ++k) {

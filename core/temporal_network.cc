@@ -99,8 +99,8 @@ bool TemporalNetwork::PropagateLower(EdgeId e) {
 // whose new bound comes before the front's in the order bounds settle (a later ub, an
 // earlier lb) goes ahead of it, so that few points are relaxed twice (on the robot
 // benchmark's passes, 20 bound updates a post where first-in first-out made 54, for
-// 17 points changed). After 4 pops per point it serves first-in first-out, whose work
-// is bounded on any graph.
+// 17 points changed). After 4 (points + 1) pops in all it serves first-in first-out,
+// whose work is bounded on any graph.
 template <bool kUpper>
 bool TemporalNetwork::DrainQueue(PointId source) {
   const size_t slots = static_cast<size_t>(num_points()) + 1;
