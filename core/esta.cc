@@ -1262,14 +1262,20 @@ const std::string& ResourceName(const Model& model, int resource) {
 std::vector<bool> CalcCapacityMayBind(const Model& model) {
   constexpr size_t kSearch = 32;
   const size_t points = static_cast<size_t>(model.num_points());
-  std::vector<std::vector<PointId>> after(points);  // t(q) >= t(p) for q in after[p]
-  for (const TemporalConstraint& c : model.constraints) {
-    if (c.lo >= 0 && c.lo < kNoBound) after[static_cast<size_t>(c.from)].push_back(c.to);
-    if (c.hi <= 0 && c.hi > -kNoBound) after[static_cast<size_t>(c.to)].push_back(c.from);
-  }
-  for (ActivityId a = 0; a < static_cast<ActivityId>(model.activities.size()); ++a) {
-    after[static_cast<size_t>(StartOf(a))].push_back(EndOf(a));
-  }
+  // t(q) >= t(p) for q in after[after_begin[p] .. after_begin[p + 1]).
+  std::vector<int> after_begin(points + 1, 0);
+  auto each_order = [&](auto add) {
+    for (const TemporalConstraint& c : model.constraints) {
+      if (c.lo >= 0 && c.lo < kNoBound) add(c.from, c.to);
+      if (c.hi <= 0 && c.hi > -kNoBound) add(c.to, c.from);
+    }
+    for (ActivityId a = 0; a < static_cast<ActivityId>(model.activities.size()); ++a) add(StartOf(a), EndOf(a));
+  };
+  each_order([&](PointId p, PointId) { ++after_begin[static_cast<size_t>(p) + 1]; });
+  for (size_t p = 0; p < points; ++p) after_begin[p + 1] += after_begin[p];
+  std::vector<PointId> after(static_cast<size_t>(after_begin.back()));
+  std::vector<int> fill(after_begin.begin(), after_begin.end() - 1);
+  each_order([&](PointId p, PointId q) { after[static_cast<size_t>(fill[static_cast<size_t>(p)]++)] = q; });
   std::vector<int> seen(points, -1);
   int search = 0;
   std::vector<PointId> queue;
@@ -1281,7 +1287,8 @@ std::vector<bool> CalcCapacityMayBind(const Model& model) {
     for (size_t head = 0; head < queue.size() && queue.size() <= kSearch; ++head) {
       const PointId p = queue[head];
       if (stop(p)) return true;
-      for (PointId q : after[static_cast<size_t>(p)]) {
+      for (int k = after_begin[static_cast<size_t>(p)]; k < after_begin[static_cast<size_t>(p) + 1]; ++k) {
+        const PointId q = after[static_cast<size_t>(k)];
         if (seen[static_cast<size_t>(q)] == search) continue;
         seen[static_cast<size_t>(q)] = search;
         queue.push_back(q);
@@ -1290,20 +1297,27 @@ std::vector<bool> CalcCapacityMayBind(const Model& model) {
     return false;
   };
   std::vector<bool> may_bind;
+  std::vector<int> first_starting(points, -1);  // the uses by start point, as lists
+  std::vector<int> next_starting;
+  std::vector<uint8_t> ordered;  // from <= to in every schedule: a chain member
+  std::vector<int> next, previous;
   for (const CumulativeResource& r : model.cumulative_resources) {
     const size_t n = r.uses.size();
-    std::vector<std::vector<int>> starting(points);  // uses by their start point
-    std::vector<uint8_t> ordered(n, 0);  // from <= to in every schedule: a chain member
+    ordered.assign(n, 0);
+    next_starting.assign(n, -1);
     for (size_t u = 0; u < n; ++u) {
       const ResourceUse& use = r.uses[u];
       ordered[u] = search_from(use.from, [&](PointId p) { return p == use.to; });
-      if (ordered[u]) starting[static_cast<size_t>(use.from)].push_back(static_cast<int>(u));
+      if (!ordered[u]) continue;
+      next_starting[u] = first_starting[static_cast<size_t>(use.from)];
+      first_starting[static_cast<size_t>(use.from)] = static_cast<int>(u);
     }
-    std::vector<int> next(n, -1), previous(n, -1);
+    next.assign(n, -1);
+    previous.assign(n, -1);
     for (size_t u = 0; u < n; ++u) {
       if (!ordered[u]) continue;
       search_from(r.uses[u].to, [&](PointId p) {
-        for (int v : starting[static_cast<size_t>(p)]) {
+        for (int v = first_starting[static_cast<size_t>(p)]; v >= 0; v = next_starting[static_cast<size_t>(v)]) {
           if (static_cast<size_t>(v) == u || previous[static_cast<size_t>(v)] >= 0) continue;
           next[u] = v;
           previous[static_cast<size_t>(v)] = static_cast<int>(u);
@@ -1312,6 +1326,7 @@ std::vector<bool> CalcCapacityMayBind(const Model& model) {
         return false;
       });
     }
+    for (const ResourceUse& use : r.uses) first_starting[static_cast<size_t>(use.from)] = -1;
     // A cycle of links would be uses that all start and end together (zero length):
     // they hold nothing, and are left out with the chains' heads below.
     int64_t bound = 0;
