@@ -421,12 +421,17 @@ class UnaryConflicts {
     // The first row of least rank, then offered alone: what offering every row in turn
     // would keep. The scan stops at a row ranked at or below out.least_rank (kForced):
     // offered, it would settle `out`, and no later row of the resource ranks below it.
+    // When no ordering can be forced, a row's pairs rank above LeastRank: a dirty row
+    // whose bound is at least the best rank so far cannot be first, and is left
+    // dirty for a later scan.
+    const bool bounded = !MayForce(pos);
     best_ = -1;
     Time best_rank = std::numeric_limits<Time>::max();
     int64_t rows = 0;  // rows with a pair: each counts as a conflict offered
     bool timed_out = false;
     for (size_t p = 0; p < order_.size(); ++p) {
       const size_t i = static_cast<size_t>(order_[p]);
+      if (dirty_[i] && bounded && best_ >= 0 && LeastRank(p) >= best_rank) continue;
       if (dirty_[i] && !RankRow(p, out)) {
         timed_out = true;
         break;
@@ -468,6 +473,13 @@ class UnaryConflicts {
   };
 
   Time LargestSetup(size_t i) const { return largest_setup_->empty() ? 0 : (*largest_setup_)[i]; }
+  // Below every rank of the row at position p when no ordering is forced: a partner j
+  // starts before the row's reach, so the slack of j then the row's activity i,
+  // ub(start i) - end j - setup(j, i), is above ub(start i) - reach - longest - largest setup.
+  Time LeastRank(size_t p) const {
+    const size_t i = static_cast<size_t>(order_[p]);
+    return row_[p].bounds.latest_start - Reach(i) - longest_ - max_setup_;
+  }
   Time Reach(size_t i) const { return now_[i].end + LargestSetup(i); }
   Bounds Read(const PartialOrderSchedule& pos, size_t i) const {
     const ActivityId a = r_->activities[i];
@@ -505,9 +517,11 @@ class UnaryConflicts {
     moved_flag_.assign(n, 0);
     moved_.clear();
     span_ = 0;
+    longest_ = 0;
     for (size_t i = 0; i < n; ++i) {
       now_[i] = Read(pos, i);
       span_ = std::max(span_, Reach(i) - now_[i].start);
+      longest_ = std::max(longest_, now_[i].end - now_[i].start);  // durations are fixed
     }
     Sort();
     Lay({0, order_.size()});
@@ -657,6 +671,7 @@ class UnaryConflicts {
   bool touched_ = true;          // some row may have changed since the last full scan
   int best_ = -1;                // then: the first row of least rank, or -1: none
   Time span_ = 0;                // no row reaches further than this past its start
+  Time longest_ = 0;             // the longest activity
   std::vector<Bounds> now_;      // by activity index, as last read
   std::vector<int> order_;       // by (earliest start, index)
   struct Laid {
