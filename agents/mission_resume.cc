@@ -102,12 +102,16 @@ core::StatusOr<ResumedProblem> MakeResumedProblem(const core::RobotProblem& full
             }
             return route;
           };
+          // To and from the nearest site itself: the straight line.
+          core::Route straight;
+          straight.length_m = best;
+          straight.drive_time = best / rs.speed;
           for (size_t s = 0; s < here; ++s) {
-            routes[s].push_back(s == nearest ? core::Route{} : through_nearest(routes[s][nearest], true));
+            routes[s].push_back(s == nearest ? straight : through_nearest(routes[s][nearest], true));
           }
           std::vector<core::Route> out_of_here(here + 1);
           for (size_t s = 0; s < here; ++s) {
-            if (s != nearest) out_of_here[s] = through_nearest(routes[nearest][s], false);
+            out_of_here[s] = s == nearest ? straight : through_nearest(routes[nearest][s], false);
           }
           routes.push_back(std::move(out_of_here));
         }

@@ -213,7 +213,6 @@ bool MayBind(const Scratch& scratch, size_t r) {
   return r >= scratch.may_bind.size() || scratch.may_bind[r];
 }
 
-
 // Sorts `order` (a permutation of 0 .. n-1, or empty the first time) by `less`, a
 // strict total order: the result does not depend on where it starts. From the order
 // of the previous step an insertion sort costs the items that moved.
@@ -1082,12 +1081,11 @@ void CollectAll(const PartialOrderSchedule& pos, McsSampling sampling,
     out.least_rank = std::max(least_rank, kForced + 1);
     collect_cumulative();
     out.least_rank = least_rank;
-    if (out.size() > 0 && out.best_rank == kForced + 1 &&
-        std::any_of(model.cumulative_resources.begin(), model.cumulative_resources.end(),
-                    [&](const CumulativeResource& r) {
-                      return MayBind(scratch, static_cast<size_t>(&r - model.cumulative_resources.data())) &&
-                             MayForce(pos, r);
-                    })) {
+    bool may_force = false;
+    for (size_t r = 0; r < model.cumulative_resources.size() && !may_force; ++r) {
+      may_force = MayBind(scratch, r) && MayForce(pos, model.cumulative_resources[r]);
+    }
+    if (out.size() > 0 && out.best_rank == kForced + 1 && may_force) {
       out.Clear();
       collect_cumulative();
     }

@@ -63,36 +63,26 @@ void TemporalNetwork::Rollback() {
   trail_.clear();
 }
 
-// Upper bounds flow forward along edges: ub(to) <= ub(from) + distance. A new
-// edge u -> v that lowers ub(u) itself closes a negative cycle through it, and a
+// Upper bounds flow forward along edges, ub(to) <= ub(from) + distance (kUpper), and
+// lower bounds backward, lb(from) >= lb(to) - distance. A new edge whose propagation
+// comes back to the point it starts from closes a negative cycle through it, and a
 // point with ub < lb is a negative cycle through the origin (Cesta & Oddi 1996).
-bool TemporalNetwork::PropagateUpper(EdgeId e) {
+template <bool kUpper>
+bool TemporalNetwork::Propagate(EdgeId e) {
   const Edge& edge = edges_[e];
-  const PointId source = edge.from;
-  if (ub_[source] + edge.distance >= ub_[edge.to]) return true;
+  const PointId source = kUpper ? edge.from : edge.to;
+  const PointId target = kUpper ? edge.to : edge.from;
+  std::vector<Time>& bound = kUpper ? ub_ : lb_;
+  const Time candidate = kUpper ? bound[source] + edge.distance : bound[source] - edge.distance;
+  if (kUpper ? candidate >= bound[target] : candidate <= bound[target]) return true;
   queue_.clear();
-  Record(edge.to);
-  ub_[edge.to] = ub_[source] + edge.distance;
+  Record(target);
+  bound[target] = candidate;
   ++work_;
-  if (ub_[edge.to] < lb_[edge.to]) return false;
-  queue_.push_back(edge.to);
-  in_queue_[edge.to] = 1;
-  return DrainQueue<true>(source);
-}
-
-// Lower bounds flow backward: lb(from) >= lb(to) - distance.
-bool TemporalNetwork::PropagateLower(EdgeId e) {
-  const Edge& edge = edges_[e];
-  const PointId source = edge.to;
-  if (lb_[source] - edge.distance <= lb_[edge.from]) return true;
-  queue_.clear();
-  Record(edge.from);
-  lb_[edge.from] = lb_[source] - edge.distance;
-  ++work_;
-  if (lb_[edge.from] > ub_[edge.from]) return false;
-  queue_.push_back(edge.from);
-  in_queue_[edge.from] = 1;
-  return DrainQueue<false>(source);
+  if (ub_[target] < lb_[target]) return false;
+  queue_.push_back(target);
+  in_queue_[target] = 1;
+  return DrainQueue<kUpper>(source);
 }
 
 // The queue is a deque over ring_ served small label first (Bertsekas 1993): a point
@@ -217,7 +207,7 @@ EdgeId TemporalNetwork::Post(PointId from, PointId to, Time distance) {
   const EdgeId e = AddEdge(from, to, distance);
   ++stamp_;
   trail_.clear();
-  if (PropagateUpper(e) && PropagateLower(e)) {
+  if (Propagate<true>(e) && Propagate<false>(e)) {
     LogTrail();
     trail_.clear();
     return e;

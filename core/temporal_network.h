@@ -104,8 +104,10 @@ class TemporalNetwork {
     Time lb;
     Time ub;
   };
-  bool PropagateUpper(EdgeId e);
-  bool PropagateLower(EdgeId e);
+  /// Propagates new edge `e`: its ub side (kUpper), or its lb side; false on a
+  /// negative cycle.
+  template <bool kUpper>
+  bool Propagate(EdgeId e);
   /// Drains the points in queue_ (queued: in_queue_ set) along out arcs lowering ubs
   /// (kUpper), or along in arcs raising lbs; fails on a bound past the other one or
   /// on reaching `source` (a negative cycle through the new edge).

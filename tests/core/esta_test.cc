@@ -575,15 +575,19 @@ FamilyCounts ExpectDefaultPassPostsWhatReferencePosts(const EstaOptions& referen
     problem.rovers[0].capacity = capacity == FamilyCapacity::kSmall ? static_cast<int>(prng.UniformInt(1, 4))
                                                                     : jobs - static_cast<int>(seed % 2);
     const StatusOr<RobotModel> robot = CompileRobotProblem(problem);
-    if (!robot.ok()) ADD_FAILURE() << robot.status().message();
-    if (!robot.ok()) return counts;
+    if (!robot.ok()) {
+      ADD_FAILURE() << robot.status().message();
+      return counts;
+    }
     if (capacity == FamilyCapacity::kNearJobs) {
       // Each job's legs follow each other: a holder per job is never short.
       EXPECT_EQ(CalcCapacityMayBind(robot->model), std::vector<bool>{seed % 2 == 1}) << "seed " << seed;
     }
     const StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(robot->model);
-    if (!made.ok()) ADD_FAILURE() << made.status().message();
-    if (!made.ok()) return counts;
+    if (!made.ok()) {
+      ADD_FAILURE() << made.status().message();
+      return counts;
+    }
     for (bool tight : {false, true}) {
       PartialOrderSchedule pos = *made;
       if (tight) {
@@ -604,10 +608,27 @@ FamilyCounts ExpectDefaultPassPostsWhatReferencePosts(const EstaOptions& referen
 
 // The family takes real steps and reaches both outcomes (measured with capacities
 // 1-4: 36965 precedences, 144 levelled, 149 dead ends).
-void ExpectRealFamily(const FamilyCounts& counts) {
-  EXPECT_GT(counts.steps, 30000);
+void ExpectRealFamily(const FamilyCounts& counts, int64_t least_steps = 30000) {
+  EXPECT_GT(counts.steps, least_steps);
   EXPECT_GT(counts.solved, 120);
   EXPECT_GT(counts.dead_ends, 100);
+}
+
+// Random profiles (MakeRandomProfile, seeds 1-300), each changed by `vary(model, prng)`
+// (a generator of its own for each seed, from `stream`), through the default pass and
+// one with `reference` options (ExpectSamePass). Returns the precedences posted.
+template <typename Vary>
+int64_t ExpectSameProfilePasses(const EstaOptions& reference, uint64_t stream, Vary vary) {
+  int64_t steps = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    Model model = MakeRandomProfile(seed);
+    Prng prng(Prng::DeriveSeed(seed, stream));
+    vary(model, prng);
+    const StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(model);
+    if (!made.ok()) continue;
+    steps += ExpectSamePass(*made, reference, "profile seed " + std::to_string(seed)).steps;
+  }
+  return steps;
 }
 
 // The pass keeps each cumulative profile's peaks from step to step and sweeps again
@@ -623,10 +644,7 @@ TEST(EstaProperty, ReusedSweepsPostWhatSweepsFromScratchPost) {
   // Uses that hold nothing (no amount, or no length) are in the sweep's orders but
   // never in a peak: random profiles with one of each on every resource (a sweep that
   // lost the holding uses before the earliest move fails here, at seed 1).
-  int64_t profile_steps = 0;
-  for (uint64_t seed = 1; seed <= 300; ++seed) {
-    Model model = MakeRandomProfile(seed);
-    Prng prng(Prng::DeriveSeed(seed, 31));
+  const int64_t profile_steps = ExpectSameProfilePasses(from_scratch, 31, [](Model& model, Prng& prng) {
     const ActivityId instant = model.AddActivity("instant", 0);
     model.AddPrecedence(kOrigin, StartOf(instant), prng.UniformInt(0, 8));
     for (CumulativeResource& r : model.cumulative_resources) {
@@ -634,10 +652,7 @@ TEST(EstaProperty, ReusedSweepsPostWhatSweepsFromScratchPost) {
       const ActivityId a = static_cast<ActivityId>(prng.UniformInt(0, static_cast<int64_t>(model.activities.size()) - 2));
       r.uses.push_back({StartOf(a), EndOf(a), 0, ""});
     }
-    const StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(model);
-    if (!made.ok()) continue;
-    profile_steps += ExpectSamePass(*made, from_scratch, "profile seed " + std::to_string(seed)).steps;
-  }
+  });
   EXPECT_GT(profile_steps, 2000);  // measured: 2295
 }
 
@@ -655,10 +670,7 @@ TEST(EstaProperty, SkippedRowsPostWhatRankedRowsPost) {
   // free unary resource check the capacity side: random profiles of capacity 2-5 whose
   // activities must end by a deadline, and a machine of two activities free until the
   // horizon (the capacity check taken as always false fails here, at seed 7).
-  int64_t profile_steps = 0;
-  for (uint64_t seed = 1; seed <= 300; ++seed) {
-    Model model = MakeRandomProfile(seed);
-    Prng prng(Prng::DeriveSeed(seed, 29));
+  const int64_t profile_steps = ExpectSameProfilePasses(every_row, 29, [](Model& model, Prng& prng) {
     for (ActivityId a = 0; a < static_cast<ActivityId>(model.activities.size()); ++a) {
       model.AddConstraint(kOrigin, EndOf(a), 0, model.activities[static_cast<size_t>(a)].duration + prng.UniformInt(4, 16));
     }
@@ -667,10 +679,7 @@ TEST(EstaProperty, SkippedRowsPostWhatRankedRowsPost) {
     for (int k = 0; k < 2; ++k) machine.activities.push_back(model.AddActivity("m" + std::to_string(k), 3));
     model.unary_resources.push_back(machine);
     model.horizon = 400;
-    const StatusOr<PartialOrderSchedule> made = PartialOrderSchedule::Make(model);
-    if (!made.ok()) continue;
-    profile_steps += ExpectSamePass(*made, every_row, "profile seed " + std::to_string(seed)).steps;
-  }
+  });
   EXPECT_GT(profile_steps, 1000);  // measured: 1455
 }
 
@@ -681,11 +690,8 @@ TEST(EstaProperty, SkippedRowsPostWhatRankedRowsPost) {
 TEST(EstaProperty, UnbindingCapacityPostsWhatSweptCapacityPosts) {
   EstaOptions swept;
   swept.skip_unbinding_resources = false;
-  const FamilyCounts counts = ExpectDefaultPassPostsWhatReferencePosts(swept, FamilyCapacity::kNearJobs);
   // Measured: 68019 precedences, 152 levelled, 147 dead ends.
-  EXPECT_GT(counts.steps, 50000);
-  EXPECT_GT(counts.solved, 120);
-  EXPECT_GT(counts.dead_ends, 100);
+  ExpectRealFamily(ExpectDefaultPassPostsWhatReferencePosts(swept, FamilyCapacity::kNearJobs), 50000);
 }
 
 // The proof follows the model's own orderings, either way a constraint states them,
