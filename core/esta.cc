@@ -428,7 +428,12 @@ class UnaryConflicts {
     Time best_rank = std::numeric_limits<Time>::max();
     int64_t rows = 0;  // rows with a pair: each counts as a conflict offered
     bool timed_out = false;
-    for (size_t p = 0; p < order_.size(); ++p) {
+    for (size_t p = 0; p < key_.size(); ++p) {
+      // A clean row that cannot be first, or a row without a pair, read in sequence.
+      if (key_[p] >= best_rank) {
+        rows += key_[p] != kNoPairKey;
+        continue;
+      }
       const size_t i = static_cast<size_t>(order_[p]);
       if (dirty_[i] && bounded && best_ >= 0 && LeastRank(p) >= best_rank) continue;
       if (dirty_[i] && !RankRow(p, out)) {
@@ -484,22 +489,34 @@ class UnaryConflicts {
     const ActivityId a = r_->activities[i];
     return {pos.lb(StartOf(a)), pos.lb(EndOf(a)), pos.ub(StartOf(a))};
   }
-  Span Sort() {
+  // With `from`, the rows before it kept their starts and precede the others.
+  Span Sort(size_t from = 0) {
     return SortFromLast(order_, now_.size(), [&](int a, int b) {
       return now_[a].start != now_[b].start ? now_[a].start < now_[b].start : a < b;
-    });
+    }, from);
   }
   // The bounds in the order at positions [span.first, span.last), for the pair scans to
   // read in sequence.
   void Lay(Span span) {
     row_.resize(order_.size());
     position_.resize(order_.size());
+    key_.resize(order_.size());
     for (size_t p = span.first; p < span.last; ++p) {
       const size_t i = static_cast<size_t>(order_[p]);
       position_[i] = static_cast<int>(p);
-      row_[p] = {now_[i], classes_ > 0 ? static_cast<size_t>(r_->setup_class[i]) : 0};
+      row_[p] = {now_[i], Reach(i), classes_ > 0 ? static_cast<size_t>(r_->setup_class[i]) : 0};
+      key_[p] = KeyOf(i);
     }
   }
+  // What the scan reads for row i: kDirtyKey when it must be ranked, kNoPairKey when it
+  // has no pair, else its rank (kept below kNoPairKey).
+  static constexpr Time kDirtyKey = std::numeric_limits<Time>::min();
+  static constexpr Time kNoPairKey = std::numeric_limits<Time>::max();
+  Time KeyOf(size_t i) const {
+    if (dirty_[i] != kClean) return kDirtyKey;
+    return partner_[i] < 0 ? kNoPairKey : std::min(rank_[i], kNoPairKey - 1);
+  }
+  void Rekey(size_t i) { key_[static_cast<size_t>(position_[i])] = KeyOf(i); }
 
   void Rebuild(const PartialOrderSchedule& pos) {
     const size_t n = r_->activities.size();
@@ -531,6 +548,9 @@ class UnaryConflicts {
     changes_.clear();
     changed_rows_.clear();
     bool resort = false;
+    // Earliest starts only move later between two MoveAll(): the rows before the first
+    // that moved keep their places.
+    size_t first_moved = order_.size();
     ++stamp_;
     // The log of moves serves rows ranked since log_floor_; kept to a few per activity.
     if (log_.size() > 8 * now_.size() + 1024) {
@@ -545,7 +565,10 @@ class UnaryConflicts {
       changes_.push_back({now_[i].start, b.start});
       changed_rows_.push_back(static_cast<int>(i));
       touched_ = true;
-      resort = resort || b.start != now_[i].start;
+      if (b.start != now_[i].start) {
+        resort = true;
+        first_moved = b.start > now_[i].start ? std::min(first_moved, static_cast<size_t>(position_[i])) : 0;
+      }
       now_[i] = b;
       span_ = std::max(span_, Reach(i) - b.start);
       dirty_[i] = kRankAll;
@@ -554,18 +577,22 @@ class UnaryConflicts {
     }
     moved_.clear();
     // Only the positions the sort changed are laid again, and the rows whose bounds did.
-    if (resort) Lay(Sort());
-    for (int m : changed_rows_) row_[static_cast<size_t>(position_[static_cast<size_t>(m)])].bounds = now_[static_cast<size_t>(m)];
-    auto start_of = [&](int a) { return now_[static_cast<size_t>(a)].start; };
+    if (resort) Lay(Sort(first_moved));
+    for (int m : changed_rows_) {
+      const size_t p = static_cast<size_t>(position_[static_cast<size_t>(m)]);
+      row_[p].bounds = now_[static_cast<size_t>(m)];
+      row_[p].reach = Reach(static_cast<size_t>(m));
+      key_[p] = kDirtyKey;
+    }
     // When marking would visit more rows than there are, every row is marked: the
     // rows are ranked lazily anyway, as far as the scan goes.
     int64_t budget = static_cast<int64_t>(order_.size());
     // A row [start_i, reach_i) that held, or now holds, a moved start x.
     auto mark_around = [&](Time x) {
-      auto it = std::lower_bound(order_.begin(), order_.end(), x - span_,
-                                 [&](int a, Time t) { return start_of(a) < t; });
-      for (; it != order_.end() && start_of(*it) <= x && --budget > 0; ++it) {
-        if (Reach(static_cast<size_t>(*it)) > x) Mark(static_cast<size_t>(*it));
+      auto it = std::lower_bound(row_.begin(), row_.end(), x - span_,
+                                 [&](const Laid& row, Time t) { return row.bounds.start < t; });
+      for (; it != row_.end() && it->bounds.start <= x && --budget > 0; ++it) {
+        if (it->reach > x) Mark(static_cast<size_t>(order_[static_cast<size_t>(it - row_.begin())]));
       }
     };
     for (const auto& [old_start, new_start] : changes_) {
@@ -580,7 +607,9 @@ class UnaryConflicts {
 
   // Row i may have changed through its partners only.
   void Mark(size_t i) {
-    if (dirty_[i] == kClean) dirty_[i] = kRankMoved;
+    if (dirty_[i] != kClean) return;
+    dirty_[i] = kRankMoved;
+    key_[static_cast<size_t>(position_[i])] = kDirtyKey;
   }
 
   // The rank of the pair at positions p < q, or kNoPair when they do not conflict; the
@@ -633,6 +662,7 @@ class UnaryConflicts {
     rank_[i] = best_rank;
     ranked_at_[i] = stamp_;
     dirty_[i] = kClean;
+    Rekey(i);
     return true;
   }
 
@@ -656,6 +686,7 @@ class UnaryConflicts {
       }
     }
     dirty_[i] = kClean;
+    Rekey(i);
     return true;
   }
 
@@ -675,9 +706,11 @@ class UnaryConflicts {
   std::vector<int> order_;       // by (earliest start, index)
   struct Laid {
     Bounds bounds;
+    Time reach = 0;  // Reach of the activity
     size_t setup_class = 0;
   };
   std::vector<Laid> row_;        // now_ and the setup class of order_[p], at p
+  std::vector<Time> key_;        // KeyOf(order_[p]), at p
   // A row is clean, or must be ranked again because its partners may have moved, or
   // because its own activity did.
   static constexpr uint8_t kClean = 0, kRankMoved = 1, kRankAll = 2;
