@@ -237,63 +237,31 @@ bool TemporalNetwork::PostAll(std::span<const Distance> distances, std::vector<E
 }
 
 bool TemporalNetwork::PropagateBatch(std::span<const EdgeId> edges) {
-  const int n = num_points();
-  settled_.assign(static_cast<size_t>(n), 0);
-  std::vector<PointId>& initial = order_;
-  initial.clear();
+  const size_t n = static_cast<size_t>(num_points());
+  std::vector<PointId>& queued = order_;
   // Upper bounds: from the source of every new edge, as the edges that leave it may
-  // now lower the bound of their ends.
-  for (EdgeId e : edges) {
-    const PointId from = edges_[e].from;
-    if (!in_queue_[from]) {
-      in_queue_[from] = 1;
-      initial.push_back(from);
-    }
-  }
-  for (PointId p : initial) in_queue_[p] = 0;
-  // As RecomputeAll: latest ub first, nearly a topological order of what they move.
-  std::sort(initial.begin(), initial.end(),
+  // now lower the bound of their ends; latest ub first, nearly a topological order of
+  // what they move. First-in first-out for two pops a point, then by components
+  // (Settle): small batches settle within it (with one budget a point, the last
+  // repairs of robot_repair_benchmark took 7% longer than first-in first-out alone).
+  auto queue_once = [&](PointId p) {
+    if (in_queue_[p]) return;
+    in_queue_[p] = 1;
+    queued.push_back(p);
+  };
+  queued.clear();
+  for (EdgeId e : edges) queue_once(edges_[e].from);
+  for (PointId p : queued) in_queue_[p] = 0;
+  std::sort(queued.begin(), queued.end(),
             [&](PointId a, PointId b) { return ub_[a] != ub_[b] ? ub_[a] > ub_[b] : a < b; });
-  bool ok = Drain(initial, [&](PointId x) {
-    if (++settled_[x] > n) return false;
-    for (const Arc& next : out_[x]) {
-      const Time candidate = ub_[x] + next.distance;
-      if (candidate >= ub_[next.point]) continue;
-      if (candidate < lb_[next.point]) return false;
-      Record(next.point);
-      ub_[next.point] = candidate;
-      ++work_;
-      Enqueue(next.point);
-    }
-    return true;
-  });
-  if (!ok) return false;
-  std::fill(settled_.begin(), settled_.end(), 0);
-  initial.clear();
-  for (EdgeId e : edges) {
-    const PointId to = edges_[e].to;
-    if (!in_queue_[to]) {
-      in_queue_[to] = 1;
-      initial.push_back(to);
-    }
-  }
-  for (PointId p : initial) in_queue_[p] = 0;
-  std::sort(initial.begin(), initial.end(),
+  if (!Settle<true, true>(queued, 2 * n)) return false;
+  // Lower bounds: from the end of every new edge, earliest lb first.
+  queued.clear();
+  for (EdgeId e : edges) queue_once(edges_[e].to);
+  for (PointId p : queued) in_queue_[p] = 0;
+  std::sort(queued.begin(), queued.end(),
             [&](PointId a, PointId b) { return lb_[a] != lb_[b] ? lb_[a] < lb_[b] : a < b; });
-  ok = Drain(initial, [&](PointId x) {
-    if (++settled_[x] > n) return false;
-    for (const Arc& prev : in_[x]) {
-      const Time candidate = lb_[x] - prev.distance;
-      if (candidate <= lb_[prev.point]) continue;
-      if (candidate > ub_[prev.point]) return false;
-      Record(prev.point);
-      lb_[prev.point] = candidate;
-      ++work_;
-      Enqueue(prev.point);
-    }
-    return true;
-  });
-  return ok;
+  return Settle<false, true>(queued, 2 * n);
 }
 
 bool TemporalNetwork::PostInterval(PointId from, PointId to, Time lo, Time hi,
@@ -334,75 +302,171 @@ void TemporalNetwork::Retract(std::span<const EdgeId> edges) {
   changed_.clear();
 }
 
-// Label-correcting shortest paths from the origin (ub) and to it (lb), from the
-// trivial bounds [0, horizon]. The network was consistent with more constraints, so
-// this terminates. Points are queued in the order of their old bounds (earliest lb
-// first, latest ub first), nearly a topological order of the supports, so that most
-// points settle in one pass instead of many.
+// Shortest paths from the origin (ub) and to it (lb), from the trivial bounds
+// [0, horizon], in topological order of the network's components (Settle). The network
+// was consistent with more constraints, so no bound passes the other.
 void TemporalNetwork::RecomputeAll() {
   const int n = num_points();
   order_.resize(static_cast<size_t>(n));
   for (PointId p = 0; p < n; ++p) order_[p] = p;
-  std::sort(order_.begin(), order_.end(),
-            [&](PointId a, PointId b) { return ub_[a] != ub_[b] ? ub_[a] > ub_[b] : a < b; });
   std::fill(ub_.begin(), ub_.end(), horizon_);
   ub_[kOrigin] = 0;
-  Drain(order_, [&](PointId x) {
-    for (const Arc& next : out_[x]) {
-      if (ub_[x] + next.distance < ub_[next.point]) {
-        ub_[next.point] = ub_[x] + next.distance;
-        ++work_;
-        Enqueue(next.point);
-      }
-    }
-    return true;
-  });
+  bool ok = Settle<true, false>(order_, 0);
+  order_.resize(static_cast<size_t>(n));
   for (PointId p = 0; p < n; ++p) order_[p] = p;
-  std::sort(order_.begin(), order_.end(),
-            [&](PointId a, PointId b) { return lb_[a] != lb_[b] ? lb_[a] < lb_[b] : a < b; });
   std::fill(lb_.begin(), lb_.end(), 0);
-  Drain(order_, [&](PointId x) {
-    for (const Arc& prev : in_[x]) {
-      if (lb_[x] - prev.distance > lb_[prev.point]) {
-        lb_[prev.point] = lb_[x] - prev.distance;
-        ++work_;
-        Enqueue(prev.point);
-      }
-    }
-    return true;
-  });
-  ROVERLOOP_CHECK(lb_[kOrigin] == 0 && ub_[kOrigin] == 0);
+  ok = ok && Settle<false, false>(order_, 0);
+  ROVERLOOP_CHECK(ok && lb_[kOrigin] == 0 && ub_[kOrigin] == 0);
 }
 
-template <typename Relax>
-bool TemporalNetwork::Drain(const std::vector<PointId>& initial, Relax relax) {
-  ring_.assign(initial.begin(), initial.end());
-  ring_.resize(std::max<size_t>(static_cast<size_t>(num_points()) + 1, 16));
-  ring_head_ = 0;
-  ring_size_ = initial.size();
-  for (PointId p : initial) in_queue_[p] = 1;
-  while (ring_size_ > 0) {
-    const PointId x = ring_[ring_head_];
-    ring_head_ = (ring_head_ + 1) % ring_.size();
-    --ring_size_;
+// First-in first-out from `queued` for at most `fifo_pops` pops: where the bounds
+// settle in few rounds, that is the least work. Past it, the points still queued go
+// by the strongly connected components of what they reach, in topological order
+// (Tarjan 1972): a component is relaxed once every component that reaches it has
+// settled, so a point outside a cycle is relaxed once; within a cycle, first-in
+// first-out, where a point dequeued more times than the cycle has points is on a
+// negative cycle. (First-in first-out alone relaxed each point of a 41-job plan's
+// batch about 300 times: a point reached early through a short path is relaxed again
+// for each longer one.) `queued` is used up.
+template <bool kUpper, bool kRecord>
+bool TemporalNetwork::Settle(std::vector<PointId>& queued, size_t fifo_pops) {
+  const size_t n = static_cast<size_t>(num_points());
+  std::vector<Time>& bound = kUpper ? ub_ : lb_;
+  const std::vector<Time>& other = kUpper ? lb_ : ub_;
+  // Along x's arcs: ub(end) <= ub(x) + distance, or lb(start) >= lb(x) - distance;
+  // mark(p) for each point p moved; false on a bound past the other one.
+  auto relax = [&](PointId x, auto mark) {
+    for (const Arc& arc : kUpper ? out_[x] : in_[x]) {
+      const Time candidate = kUpper ? bound[x] + arc.distance : bound[x] - arc.distance;
+      if (kUpper ? candidate >= bound[arc.point] : candidate <= bound[arc.point]) continue;
+      if (kUpper ? candidate < other[arc.point] : candidate > other[arc.point]) return false;
+      if constexpr (kRecord) Record(arc.point);
+      bound[arc.point] = candidate;
+      ++work_;
+      mark(arc.point);
+    }
+    return true;
+  };
+  const size_t slots = n + 1;
+  if (ring_.size() < slots) ring_.resize(slots);
+  size_t head = 0;
+  size_t size = 0;
+  for (PointId p : queued) {
+    if (in_queue_[p]) continue;
+    in_queue_[p] = 1;
+    ring_[size++] = p;
+  }
+  bool ok = true;
+  for (size_t pops = 0; size > 0 && pops < fifo_pops && ok; ++pops) {
+    const PointId x = ring_[head];
+    head = head + 1 == slots ? 0 : head + 1;
+    --size;
     in_queue_[x] = 0;
-    if (!relax(x)) {
-      for (; ring_size_ > 0; --ring_size_) {
-        in_queue_[ring_[ring_head_]] = 0;
-        ring_head_ = (ring_head_ + 1) % ring_.size();
+    ok = relax(x, [&](PointId p) {
+      if (in_queue_[p]) return;
+      in_queue_[p] = 1;
+      const size_t tail = head + size;
+      ring_[tail < slots ? tail : tail - slots] = p;
+      ++size;
+    });
+  }
+  queued.clear();
+  for (; size > 0; --size) {
+    queued.push_back(ring_[head]);
+    head = head + 1 == slots ? 0 : head + 1;
+  }
+  if (!ok || queued.empty()) {
+    for (PointId p : queued) in_queue_[p] = 0;
+    return ok;
+  }
+  // The components of what the queued points reach, sinks first, flat in members_:
+  // component c is members_[component_begin_[c] .. component_begin_[c + 1]).
+  // component_[p] is -1 while p is on Tarjan's stack, and p is visited when visit_[p] >= 0.
+  visit_.assign(n, -1);
+  low_.resize(n);
+  settled_.resize(n);
+  component_.assign(n, -1);
+  members_.clear();
+  component_begin_.assign(1, 0);
+  std::vector<PointId>& stack = queue_;
+  stack.clear();
+  dfs_.clear();
+  int counter = 0;
+  auto open = [&](PointId p) {
+    visit_[p] = low_[p] = counter++;
+    stack.push_back(p);
+    dfs_.push_back({p, 0});
+  };
+  for (PointId root : queued) {
+    if (visit_[root] >= 0) continue;
+    open(root);
+    while (!dfs_.empty()) {
+      const PointId x = dfs_.back().first;
+      const std::vector<Arc>& arcs = kUpper ? out_[x] : in_[x];
+      if (dfs_.back().second < arcs.size()) {
+        const PointId y = arcs[dfs_.back().second++].point;
+        if (visit_[y] < 0) {
+          open(y);
+        } else if (component_[y] < 0) {
+          low_[x] = std::min(low_[x], visit_[y]);
+        }
+        continue;
       }
-      return false;
+      dfs_.pop_back();
+      if (!dfs_.empty()) low_[dfs_.back().first] = std::min(low_[dfs_.back().first], low_[x]);
+      if (low_[x] != visit_[x]) continue;
+      const int c = static_cast<int>(component_begin_.size()) - 1;
+      PointId y;
+      do {
+        y = stack.back();
+        stack.pop_back();
+        component_[y] = c;
+        members_.push_back(y);
+      } while (y != x);
+      component_begin_.push_back(members_.size());
     }
   }
-  return true;
-}
-
-void TemporalNetwork::Enqueue(PointId p) {
-  if (in_queue_[p]) return;
-  in_queue_[p] = 1;
-  // Each point is queued at most once at a time, so num_points() + 1 slots suffice.
-  ring_[(ring_head_ + ring_size_) % ring_.size()] = p;
-  ++ring_size_;
+  // Sources first: every arc leads to the same component or a later one.
+  for (size_t c = component_begin_.size() - 1; c-- > 0 && ok;) {
+    const size_t first = component_begin_[c];
+    const size_t last = component_begin_[c + 1];
+    if (last - first == 1) {
+      const PointId x = members_[first];
+      if (!in_queue_[x]) continue;
+      in_queue_[x] = 0;
+      ok = relax(x, [&](PointId p) { in_queue_[p] = 1; });
+      continue;
+    }
+    const size_t cycle_slots = last - first + 1;
+    head = 0;
+    size = 0;
+    for (size_t k = first; k < last; ++k) {
+      settled_[static_cast<size_t>(members_[k])] = 0;
+      if (in_queue_[members_[k]]) ring_[size++] = members_[k];
+    }
+    while (size > 0 && ok) {
+      const PointId x = ring_[head];
+      head = head + 1 == cycle_slots ? 0 : head + 1;
+      --size;
+      in_queue_[x] = 0;
+      if (++settled_[static_cast<size_t>(x)] > static_cast<int>(cycle_slots)) {
+        ok = false;
+        break;
+      }
+      ok = relax(x, [&](PointId p) {
+        if (in_queue_[p]) return;
+        in_queue_[p] = 1;
+        if (component_[p] != static_cast<int>(c)) return;
+        const size_t tail = head + size;
+        ring_[tail < cycle_slots ? tail : tail - cycle_slots] = p;
+        ++size;
+      });
+    }
+  }
+  if (!ok) {
+    for (PointId p : members_) in_queue_[p] = 0;
+  }
+  return ok;
 }
 
 TemporalNetwork MakeTemporalNetwork(const Model& model, bool* consistent,

@@ -113,9 +113,8 @@ class TemporalNetwork {
   /// on reaching `source` (a negative cycle through the new edge).
   template <bool kUpper>
   bool DrainQueue(PointId source);
-  /// Relaxes the ubs forward, then the lbs backward, from the ends of the new `edges`;
-  /// false on a ub below its lb or a point dequeued more than num_points() times in
-  /// one direction (a negative cycle that misses the origin).
+  /// Relaxes the ubs forward, then the lbs backward, from the ends of the new `edges`
+  /// (Settle); false on a ub below its lb or a negative cycle that misses the origin.
   bool PropagateBatch(std::span<const EdgeId> edges);
   EdgeId AddEdge(PointId from, PointId to, Time distance);
   void RemoveEdge(EdgeId e);
@@ -123,12 +122,11 @@ class TemporalNetwork {
   void Rollback();
   void Unlink(std::vector<Arc>& list, EdgeId e);
   void RecomputeAll();
-  /// FIFO label correction over ring_, starting from `initial`; `relax(x)` calls
-  /// Enqueue for every point whose bound it changes and returns false to stop (Drain
-  /// then returns false, with the queue emptied).
-  template <typename Relax>
-  bool Drain(const std::vector<PointId>& initial, Relax relax);
-  void Enqueue(PointId p);
+  /// Label correction of the ubs along out arcs (kUpper) or the lbs along in arcs from
+  /// the points `queued` (used up); kRecord: onto the trail. False on a bound past the
+  /// other one or a negative cycle, with nothing left queued.
+  template <bool kUpper, bool kRecord>
+  bool Settle(std::vector<PointId>& queued, size_t fifo_pops);
 
   Time horizon_;
   std::vector<Time> lb_;
@@ -146,10 +144,16 @@ class TemporalNetwork {
   std::vector<Change> trail_;
   std::vector<PointId> order_;
   std::vector<PointId> ring_;
-  size_t ring_head_ = 0;
-  size_t ring_size_ = 0;
   std::vector<uint32_t> recorded_stamp_;
-  std::vector<int> settled_;  // PropagateBatch: times each point was dequeued
+  // Settle: times a point of a cycle was dequeued; Tarjan's visit order, low links,
+  // components and depth-first stack (point, next arc).
+  std::vector<int> settled_;
+  std::vector<int> visit_;
+  std::vector<int> low_;
+  std::vector<int> component_;
+  std::vector<PointId> members_;
+  std::vector<size_t> component_begin_;
+  std::vector<std::pair<PointId, size_t>> dfs_;
   uint32_t stamp_ = 1;
 
   // The change log (LogChanges).

@@ -756,6 +756,85 @@ TEST(TemporalNetworkPropertyTest, LargeSparseNetworksMatchReference) {
   EXPECT_GT(rejected, 60);
 }
 
+// Batches as a plan's posting makes them (a pile of precedences across chains, many
+// more than there are points), where first-in first-out gives way to settling by
+// components: with windows (two-point cycles), release dates and deadlines, all met by
+// a hidden schedule, except in some batches one constraint against it (a window or a
+// precedence that closes a negative cycle, through the origin or not). Each batch is
+// checked against the reference and against posting one by one.
+TEST(TemporalNetworkPropertyTest, LargeBatchesMatchReference) {
+  constexpr int kChainLength = 8;
+  int rejected = 0;
+  int accepted = 0;
+  for (uint64_t seed = 3000; seed < 3012; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    std::mt19937_64 rng(seed);
+    const int num_chains = static_cast<int>(DrawInt(rng, 6, 14));
+    const int num_points = 1 + kChainLength * num_chains;
+    std::vector<Time> hidden(static_cast<size_t>(num_points), 0);  // a schedule every constraint admits
+    const auto chain_point = [&](int chain, int index) {
+      return static_cast<PointId>(1 + chain * kChainLength + index);
+    };
+    std::vector<Distance> chains;
+    for (int chain = 0; chain < num_chains; ++chain) {
+      hidden[static_cast<size_t>(chain_point(chain, 0))] = DrawInt(rng, 0, 500);
+      for (int i = 0; i + 1 < kChainLength; ++i) {
+        const PointId p = chain_point(chain, i);
+        const Time gap = DrawInt(rng, 10, 40);
+        hidden[static_cast<size_t>(p + 1)] = hidden[static_cast<size_t>(p)] + gap;
+        chains.push_back({static_cast<PointId>(p + 1), p, -DrawInt(rng, 0, gap)});
+      }
+    }
+    const Time horizon = *std::max_element(hidden.begin(), hidden.end()) + DrawInt(rng, 0, 300);
+    CheckedNetwork checked(num_points, horizon);
+    checked.PostAll(chains);
+    if (HasFailure()) return;
+    auto at = [&](PointId p) { return hidden[static_cast<size_t>(p)]; };
+    for (int op = 0; op < 10; ++op) {
+      std::vector<Distance> batch;
+      const int size = static_cast<int>(DrawInt(rng, num_points, 4 * num_points));
+      for (int k = 0; k < size; ++k) {
+        const int kind = static_cast<int>(DrawInt(rng, 0, 99));
+        const PointId p = static_cast<PointId>(DrawInt(rng, 1, num_points - 1));
+        const PointId q = static_cast<PointId>(DrawInt(rng, 1, num_points - 1));
+        if (p == q) continue;
+        const auto [early, late] = at(p) <= at(q) ? std::pair(p, q) : std::pair(q, p);
+        const Time gap = at(late) - at(early);
+        if (kind < 70) {
+          batch.push_back({late, early, -DrawInt(rng, 0, gap)});  // early before late, with a lag
+        } else if (kind < 85) {
+          const Time lo = DrawInt(rng, 0, gap);
+          batch.push_back({late, early, -lo});  // a window around the hidden gap
+          batch.push_back({early, late, gap + DrawInt(rng, 0, 60)});
+        } else if (DrawPercent(rng, 50)) {
+          batch.push_back({p, kOrigin, -DrawInt(rng, 0, at(p))});  // release date
+        } else {
+          batch.push_back({kOrigin, p, at(p) + DrawInt(rng, 0, horizon - at(p))});  // deadline
+        }
+      }
+      if (DrawPercent(rng, 40)) {
+        const PointId p = static_cast<PointId>(DrawInt(rng, 1, num_points - 1));
+        const PointId q = static_cast<PointId>(DrawInt(rng, 1, num_points - 1));
+        if (DrawPercent(rng, 50) && p != q) {
+          // Less than the hidden gap from p to q: a cycle with the rest, or not.
+          batch.push_back({p, q, at(q) - at(p) - DrawInt(rng, 1, 200)});
+        } else {
+          batch.push_back({kOrigin, p, at(p) - DrawInt(rng, 1, 200)});  // a deadline before it
+        }
+        std::swap(batch.back(), batch[static_cast<size_t>(DrawInt(rng, 0, static_cast<int64_t>(batch.size()) - 1))]);
+      }
+      checked.PostAll(batch);
+      if (HasFailure()) return;
+      if (DrawPercent(rng, 25)) checked.RetractSome(rng, 20);
+      if (HasFailure()) return;
+    }
+    rejected += checked.num_rejected();
+    accepted += checked.num_accepted();
+  }
+  EXPECT_GT(rejected, 20);
+  EXPECT_GT(accepted, 40);
+}
+
 // Retraction on a network of 5000 points, where RecomputeAll's queue wraps around
 // or compacts many times: 100 chains of 50 points with lags, release dates and
 // precedences across chains, checked against the reference after each retraction.
