@@ -124,6 +124,7 @@ struct CumulativeSweep {
     int members = 0;       // [members, next peak's members) in `members`
     int mcs = 0;           // its sets: [mcs, mcs_end) in mcs_begin
     int mcs_end = 0;
+    int last_peak = -1;    // the last entry at or before it that is a peak, or -1
   };
   std::vector<Time> from;  // the uses' earliest starts and ends as swept (empty: never)
   std::vector<Time> to;
@@ -147,10 +148,20 @@ struct CumulativeSweep {
     mcs_members.resize(static_cast<size_t>(mcs_begin.back()));
     peaks.resize(keep);
   }
-  void Open(Time time, size_t next, size_t ended, int64_t demand, const std::vector<int>& peak) {
+  // A peak, or (checkpoint) a state of the sweep below the capacity, kept so that a
+  // later sweep need not start again before it; `peak`: the uses active then.
+  void Open(Time time, size_t next, size_t ended, int64_t demand, const std::vector<int>& peak,
+            bool checkpoint = false) {
     const int set = static_cast<int>(mcs_begin.size()) - 1;
-    peaks.push_back({time, next, ended, demand, static_cast<int>(members.size()), set, set});
+    const int last_peak = checkpoint ? (peaks.empty() ? -1 : peaks.back().last_peak) : static_cast<int>(peaks.size());
+    peaks.push_back({time, next, ended, demand, static_cast<int>(members.size()), set, set, last_peak});
     members.insert(members.end(), peak.begin(), peak.end());
+  }
+  // The members of entry k.
+  std::span<const int> Members(size_t k) const {
+    const size_t first = static_cast<size_t>(peaks[k].members);
+    const size_t last = k + 1 < peaks.size() ? static_cast<size_t>(peaks[k + 1].members) : members.size();
+    return std::span<const int>(members).subspan(first, last - first);
   }
   std::span<const int> Set(int m) const {
     const size_t first = static_cast<size_t>(mcs_begin[static_cast<size_t>(m)]);
@@ -934,8 +945,8 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
     }
     if (sweep->complete) return;
   }
-  // The sweep resumes from the state after the last peak kept (the positions are
-  // needed only from here on).
+  // The sweep resumes from the state after the last peak or checkpoint kept, with the
+  // positions of the last peak (needed only from here on).
   last_position.assign(n, -1);
   if (sweep != nullptr && !sweep->peaks.empty()) {
     const CumulativeSweep::Peak& p = sweep->peaks.back();
@@ -943,8 +954,28 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
     ended = p.ended;
     demand = p.demand;
     peak.assign(sweep->members.begin() + p.members, sweep->members.end());
-    for (size_t x = 0; x < peak.size(); ++x) last_position[static_cast<size_t>(peak[x])] = static_cast<int>(x);
+    if (p.last_peak >= 0) {
+      const std::span<const int> last = sweep->Members(static_cast<size_t>(p.last_peak));
+      for (size_t x = 0; x < last.size(); ++x) last_position[static_cast<size_t>(last[x])] = static_cast<int>(x);
+    }
   }
+  // The uses active at t, by decreasing demand, into `peak`: those that started since
+  // the last gathering sorted and merged in, those that ended dropped (the order of
+  // what is left does not depend on when it was gathered).
+  auto gather = [&](Time t) {
+    auto gone = [&](int u) { return to[u] <= t; };
+    peak.erase(std::remove_if(peak.begin(), peak.end(), gone), peak.end());
+    started.erase(std::remove_if(started.begin(), started.end(), gone), started.end());
+    std::sort(started.begin(), started.end(), by_demand);
+    merged.resize(peak.size() + started.size());
+    std::merge(peak.begin(), peak.end(), started.begin(), started.end(), merged.begin(), by_demand);
+    peak.swap(merged);
+    started.clear();
+  };
+  // A checkpoint every few uses below the capacity: a step moves uses near the
+  // frontier of the schedule, and the sweep before it need not be made again.
+  constexpr size_t kCheckpointEvery = 8;
+  size_t checkpoint = next;
   auto& mcs = scratch.mcs;
   for (size_t k = next; k < order.size(); ++k) {
     const Time t = from[order[k]];
@@ -957,15 +988,15 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
     demand += r.uses[order[k]].amount;
     // Only the last use starting at t opens a peak, with all uses active at t.
     if (k + 1 < order.size() && from[order[k + 1]] == t) continue;
-    if (demand <= r.capacity) continue;
-    auto gone = [&](int u) { return to[u] <= t; };
-    peak.erase(std::remove_if(peak.begin(), peak.end(), gone), peak.end());
-    started.erase(std::remove_if(started.begin(), started.end(), gone), started.end());
-    std::sort(started.begin(), started.end(), by_demand);
-    merged.resize(peak.size() + started.size());
-    std::merge(peak.begin(), peak.end(), started.begin(), started.end(), merged.begin(), by_demand);
-    peak.swap(merged);
-    started.clear();
+    if (demand <= r.capacity) {
+      if (sweep != nullptr && k + 1 >= checkpoint + kCheckpointEvery) {
+        gather(t);
+        sweep->Open(t, k + 1, ended, demand, peak, /*checkpoint=*/true);
+        checkpoint = k + 1;
+      }
+      continue;
+    }
+    gather(t);
     gap.resize(peak.size());
     for (size_t x = 0; x < peak.size(); ++x) {
       const int was = last_position[static_cast<size_t>(peak[x])];
