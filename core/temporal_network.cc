@@ -220,6 +220,19 @@ EdgeId TemporalNetwork::Post(PointId from, PointId to, Time distance) {
 bool TemporalNetwork::PostAll(std::span<const Distance> distances, std::vector<EdgeId>& edges) {
   edges.clear();
   if (distances.empty()) return true;
+  // Each point's arc lists grow once, to what the batch adds (AddEdge checks the ids).
+  const size_t n = static_cast<size_t>(num_points());
+  added_.assign(2 * n, 0);
+  for (const Distance& d : distances) {
+    if (d.from < 0 || static_cast<size_t>(d.from) >= n || d.to < 0 || static_cast<size_t>(d.to) >= n) continue;
+    ++added_[2 * static_cast<size_t>(d.from)];
+    ++added_[2 * static_cast<size_t>(d.to) + 1];
+  }
+  for (size_t p = 0; p < n; ++p) {
+    if (added_[2 * p] > 0) out_[p].reserve(out_[p].size() + added_[2 * p]);
+    if (added_[2 * p + 1] > 0) in_[p].reserve(in_[p].size() + added_[2 * p + 1]);
+  }
+  edges.reserve(distances.size());
   for (const Distance& d : distances) edges.push_back(AddEdge(d.from, d.to, d.distance));
   ++stamp_;
   trail_.clear();

@@ -154,6 +154,7 @@ class TemporalNetwork {
   std::vector<PointId> members_;
   std::vector<size_t> component_begin_;
   std::vector<std::pair<PointId, size_t>> dfs_;
+  std::vector<size_t> added_;  // PostAll: the arcs it adds, out and in, by point
   uint32_t stamp_ = 1;
 
   // The change log (LogChanges).
