@@ -63,6 +63,27 @@ void TemporalNetwork::Rollback() {
   trail_.clear();
 }
 
+// Relaxes the arcs of x in one direction: ub(end) <= ub(x) + distance along its out
+// arcs (kUpper), or lb(start) >= lb(x) - distance along its in arcs; kRecord: onto the
+// trail. Calls moved(p) for each point p whose bound it changes; false on a bound past
+// the other one, or on reaching `source` (a negative cycle through the edge that
+// started the propagation; kOrigin - 1: none).
+template <bool kUpper, bool kRecord, typename Moved>
+bool TemporalNetwork::Relax(PointId x, PointId source, Moved moved) {
+  std::vector<Time>& bound = kUpper ? ub_ : lb_;
+  const std::vector<Time>& other = kUpper ? lb_ : ub_;
+  for (const Arc& arc : kUpper ? out_[x] : in_[x]) {
+    const Time candidate = kUpper ? bound[x] + arc.distance : bound[x] - arc.distance;
+    if (kUpper ? candidate >= bound[arc.point] : candidate <= bound[arc.point]) continue;
+    if (arc.point == source || (kUpper ? candidate < other[arc.point] : candidate > other[arc.point])) return false;
+    if constexpr (kRecord) Record(arc.point);
+    bound[arc.point] = candidate;
+    ++work_;
+    moved(arc.point);
+  }
+  return true;
+}
+
 // Upper bounds flow forward along edges, ub(to) <= ub(from) + distance (kUpper), and
 // lower bounds backward, lb(from) >= lb(to) - distance. A new edge whose propagation
 // comes back to the point it starts from closes a negative cycle through it, and a
@@ -100,8 +121,7 @@ bool TemporalNetwork::DrainQueue(PointId source) {
   std::copy(queue_.begin(), queue_.end(), ring_.begin());
   queue_.clear();
   size_t pops_left = 4 * slots;
-  std::vector<Time>& bound = kUpper ? ub_ : lb_;
-  const std::vector<Time>& other = kUpper ? lb_ : ub_;
+  const std::vector<Time>& bound = kUpper ? ub_ : lb_;
   bool ok = true;
   while (size > 0 && ok) {
     const PointId x = ring_[head];
@@ -109,30 +129,19 @@ bool TemporalNetwork::DrainQueue(PointId source) {
     --size;
     in_queue_[x] = 0;
     if (pops_left > 0) --pops_left;
-    for (const Arc& arc : kUpper ? out_[x] : in_[x]) {
-      // Along the arc: ub(end) <= ub(x) + distance, or lb(start) >= lb(x) - distance.
-      const Time candidate = kUpper ? bound[x] + arc.distance : bound[x] - arc.distance;
-      if (kUpper ? candidate >= bound[arc.point] : candidate <= bound[arc.point]) continue;
-      if (arc.point == source || (kUpper ? candidate < other[arc.point] : candidate > other[arc.point])) {
-        ok = false;
-        break;
-      }
-      Record(arc.point);
-      bound[arc.point] = candidate;
-      ++work_;
-      if (in_queue_[arc.point]) continue;
-      in_queue_[arc.point] = 1;
-      const bool ahead = size > 0 && pops_left > 0 &&
-                         (kUpper ? candidate > bound[ring_[head]] : candidate < bound[ring_[head]]);
+    ok = Relax<kUpper, true>(x, source, [&](PointId p) {
+      if (in_queue_[p]) return;
+      in_queue_[p] = 1;
+      const bool ahead = size > 0 && pops_left > 0 && (kUpper ? bound[p] > bound[ring_[head]] : bound[p] < bound[ring_[head]]);
       if (ahead) {
         head = head == 0 ? slots - 1 : head - 1;
-        ring_[head] = arc.point;
+        ring_[head] = p;
       } else {
         const size_t tail = head + size;
-        ring_[tail < slots ? tail : tail - slots] = arc.point;
+        ring_[tail < slots ? tail : tail - slots] = p;
       }
       ++size;
-    }
+    });
   }
   for (; size > 0; --size) {
     in_queue_[ring_[head]] = 0;
@@ -344,22 +353,7 @@ void TemporalNetwork::RecomputeAll() {
 template <bool kUpper, bool kRecord>
 bool TemporalNetwork::Settle(std::vector<PointId>& queued, size_t fifo_pops) {
   const size_t n = static_cast<size_t>(num_points());
-  std::vector<Time>& bound = kUpper ? ub_ : lb_;
-  const std::vector<Time>& other = kUpper ? lb_ : ub_;
-  // Along x's arcs: ub(end) <= ub(x) + distance, or lb(start) >= lb(x) - distance;
-  // mark(p) for each point p moved; false on a bound past the other one.
-  auto relax = [&](PointId x, auto mark) {
-    for (const Arc& arc : kUpper ? out_[x] : in_[x]) {
-      const Time candidate = kUpper ? bound[x] + arc.distance : bound[x] - arc.distance;
-      if (kUpper ? candidate >= bound[arc.point] : candidate <= bound[arc.point]) continue;
-      if (kUpper ? candidate < other[arc.point] : candidate > other[arc.point]) return false;
-      if constexpr (kRecord) Record(arc.point);
-      bound[arc.point] = candidate;
-      ++work_;
-      mark(arc.point);
-    }
-    return true;
-  };
+  auto relax = [&](PointId x, auto mark) { return Relax<kUpper, kRecord>(x, kOrigin - 1, mark); };
   const size_t slots = n + 1;
   if (ring_.size() < slots) ring_.resize(slots);
   size_t head = 0;

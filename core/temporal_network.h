@@ -113,6 +113,9 @@ class TemporalNetwork {
   /// on reaching `source` (a negative cycle through the new edge).
   template <bool kUpper>
   bool DrainQueue(PointId source);
+  /// One point's relaxation, for DrainQueue and Settle (see there).
+  template <bool kUpper, bool kRecord, typename Moved>
+  bool Relax(PointId x, PointId source, Moved moved);
   /// Relaxes the ubs forward, then the lbs backward, from the ends of the new `edges`
   /// (Settle); false on a ub below its lb or a negative cycle that misses the origin.
   bool PropagateBatch(std::span<const EdgeId> edges);
