@@ -263,9 +263,8 @@ bool TemporalNetwork::PropagateBatch(std::span<const EdgeId> edges) {
   std::vector<PointId>& queued = order_;
   // Upper bounds: from the source of every new edge, as the edges that leave it may
   // now lower the bound of their ends; latest ub first, nearly a topological order of
-  // what they move. First-in first-out for two pops a point, then by components
-  // (Settle): small batches settle within it (with one budget a point, the last
-  // repairs of robot_repair_benchmark took 7% longer than first-in first-out alone).
+  // what they move. First-in first-out until half as many points as there are were
+  // dequeued twice, then by components (Settle): small batches settle before that.
   auto queue_once = [&](PointId p) {
     if (in_queue_[p]) return;
     in_queue_[p] = 1;
@@ -276,14 +275,14 @@ bool TemporalNetwork::PropagateBatch(std::span<const EdgeId> edges) {
   for (PointId p : queued) in_queue_[p] = 0;
   std::sort(queued.begin(), queued.end(),
             [&](PointId a, PointId b) { return ub_[a] != ub_[b] ? ub_[a] > ub_[b] : a < b; });
-  if (!Settle<true, true>(queued, 2 * n)) return false;
+  if (!Settle<true, true>(queued, n / 2)) return false;
   // Lower bounds: from the end of every new edge, earliest lb first.
   queued.clear();
   for (EdgeId e : edges) queue_once(edges_[e].to);
   for (PointId p : queued) in_queue_[p] = 0;
   std::sort(queued.begin(), queued.end(),
             [&](PointId a, PointId b) { return lb_[a] != lb_[b] ? lb_[a] < lb_[b] : a < b; });
-  return Settle<false, true>(queued, 2 * n);
+  return Settle<false, true>(queued, n / 2);
 }
 
 bool TemporalNetwork::PostInterval(PointId from, PointId to, Time lo, Time hi,
@@ -325,24 +324,32 @@ void TemporalNetwork::Retract(std::span<const EdgeId> edges) {
 }
 
 // Shortest paths from the origin (ub) and to it (lb), from the trivial bounds
-// [0, horizon], in topological order of the network's components (Settle). The network
-// was consistent with more constraints, so no bound passes the other.
+// [0, horizon] (Settle): first-in first-out in the order of the old bounds (earliest lb
+// first, latest ub first), nearly a topological order of the supports, until a point
+// is dequeued a second time; what has not settled then goes by components. (By
+// components at once, retracting from a chained 10,000-job schedule took 13% longer.)
+// The network was consistent with more constraints, so no bound passes the other.
 void TemporalNetwork::RecomputeAll() {
   const int n = num_points();
   order_.resize(static_cast<size_t>(n));
   for (PointId p = 0; p < n; ++p) order_[p] = p;
+  std::sort(order_.begin(), order_.end(),
+            [&](PointId a, PointId b) { return ub_[a] != ub_[b] ? ub_[a] > ub_[b] : a < b; });
   std::fill(ub_.begin(), ub_.end(), horizon_);
   ub_[kOrigin] = 0;
   bool ok = Settle<true, false>(order_, 0);
   order_.resize(static_cast<size_t>(n));
   for (PointId p = 0; p < n; ++p) order_[p] = p;
+  std::sort(order_.begin(), order_.end(),
+            [&](PointId a, PointId b) { return lb_[a] != lb_[b] ? lb_[a] < lb_[b] : a < b; });
   std::fill(lb_.begin(), lb_.end(), 0);
   ok = ok && Settle<false, false>(order_, 0);
   ROVERLOOP_CHECK(ok && lb_[kOrigin] == 0 && ub_[kOrigin] == 0);
 }
 
-// First-in first-out from `queued` for at most `fifo_pops` pops: where the bounds
-// settle in few rounds, that is the least work. Past it, the points still queued go
+// First-in first-out from `queued` until a point would be dequeued again once
+// `repops` were: where the bounds settle in about one round, that is the least work
+// (a point dequeued again is relaxed again). Past it, the points still queued go
 // by the strongly connected components of what they reach, in topological order
 // (Tarjan 1972): a component is relaxed once every component that reaches it has
 // settled, so a point outside a cycle is relaxed once; within a cycle, first-in
@@ -351,7 +358,7 @@ void TemporalNetwork::RecomputeAll() {
 // batch about 300 times: a point reached early through a short path is relaxed again
 // for each longer one.) `queued` is used up.
 template <bool kUpper, bool kRecord>
-bool TemporalNetwork::Settle(std::vector<PointId>& queued, size_t fifo_pops) {
+bool TemporalNetwork::Settle(std::vector<PointId>& queued, size_t repops) {
   const size_t n = static_cast<size_t>(num_points());
   auto relax = [&](PointId x, auto mark) { return Relax<kUpper, kRecord>(x, kOrigin - 1, mark); };
   const size_t slots = n + 1;
@@ -363,9 +370,19 @@ bool TemporalNetwork::Settle(std::vector<PointId>& queued, size_t fifo_pops) {
     in_queue_[p] = 1;
     ring_[size++] = p;
   }
+  if (popped_.size() < n) popped_.resize(n, 0);
+  if (++pass_ == 0) {
+    std::fill(popped_.begin(), popped_.end(), 0);
+    pass_ = 1;
+  }
   bool ok = true;
-  for (size_t pops = 0; size > 0 && pops < fifo_pops && ok; ++pops) {
+  while (size > 0 && ok) {
     const PointId x = ring_[head];
+    if (popped_[x] == pass_) {
+      if (repops == 0) break;
+      --repops;
+    }
+    popped_[x] = pass_;
     head = head + 1 == slots ? 0 : head + 1;
     --size;
     in_queue_[x] = 0;

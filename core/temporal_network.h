@@ -126,10 +126,11 @@ class TemporalNetwork {
   void Unlink(std::vector<Arc>& list, EdgeId e);
   void RecomputeAll();
   /// Label correction of the ubs along out arcs (kUpper) or the lbs along in arcs from
-  /// the points `queued` (used up); kRecord: onto the trail. False on a bound past the
-  /// other one or a negative cycle, with nothing left queued.
+  /// the points `queued` (used up), first-in first-out while at most `repops` points
+  /// are dequeued a second time, then by components; kRecord: onto the trail. False on
+  /// a bound past the other one or a negative cycle, with nothing left queued.
   template <bool kUpper, bool kRecord>
-  bool Settle(std::vector<PointId>& queued, size_t fifo_pops);
+  bool Settle(std::vector<PointId>& queued, size_t repops);
 
   Time horizon_;
   std::vector<Time> lb_;
@@ -158,6 +159,8 @@ class TemporalNetwork {
   std::vector<size_t> component_begin_;
   std::vector<std::pair<PointId, size_t>> dfs_;
   std::vector<size_t> added_;  // PostAll: the arcs it adds, out and in, by point
+  std::vector<uint32_t> popped_;  // Settle: the pass_ that last dequeued each point
+  uint32_t pass_ = 0;
   uint32_t stamp_ = 1;
 
   // The change log (LogChanges).

@@ -41,7 +41,7 @@ TEST(TraceHash, LabSingleWithItsEventsFile) {
   core::StatusOr<proto::EventScript> script =
       proto::LoadEventScriptFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto");
   ASSERT_TRUE(script.ok()) << script.status().message();
-  EXPECT_EQ(HashOf(Load("lab-single"), &*script), "78bb6a79f24bf2a4");
+  EXPECT_EQ(HashOf(Load("lab-single"), &*script), "6486aef956b9dc4c");
 }
 
 TEST(TraceHash, LunarOxygen) { EXPECT_EQ(HashOf(Load("lunar-oxygen")), "d94c5dcdd1b851ea"); }
@@ -56,7 +56,7 @@ TEST(TraceHash, SameOnAThreadPoolOfAnySize) {
       proto::LoadEventScriptFile(std::string(ROVERLOOP_SCENARIOS_DIR) + "/lab-single-events.textproto");
   ASSERT_TRUE(script.ok()) << script.status().message();
   for (int threads : {1, 2, 4}) {
-    EXPECT_EQ(HashOf(Load("lab-single"), &*script, threads), "78bb6a79f24bf2a4") << threads << " threads";
+    EXPECT_EQ(HashOf(Load("lab-single"), &*script, threads), "6486aef956b9dc4c") << threads << " threads";
     EXPECT_EQ(HashOf(ThreeRovers(), nullptr, threads), "5d3f80ae296d70d0") << threads << " threads";
   }
 }
