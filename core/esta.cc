@@ -491,10 +491,7 @@ class UnaryConflicts {
   // Below every rank of the row at position p when no ordering is forced: a partner j
   // starts before the row's reach, so the slack of j then the row's activity i,
   // ub(start i) - end j - setup(j, i), is above ub(start i) - reach - longest - largest setup.
-  Time LeastRank(size_t p) const {
-    const size_t i = static_cast<size_t>(order_[p]);
-    return row_[p].bounds.latest_start - Reach(i) - longest_ - max_setup_;
-  }
+  Time LeastRank(size_t p) const { return row_[p].bounds.latest_start - row_[p].reach - longest_ - max_setup_; }
   Time Reach(size_t i) const { return now_[i].end + LargestSetup(i); }
   Bounds Read(const PartialOrderSchedule& pos, size_t i) const {
     const ActivityId a = r_->activities[i];
@@ -650,7 +647,7 @@ class UnaryConflicts {
     const uint64_t since = ranked_at_[i];
     if (since < log_floor_) return false;
     if (partner_[i] >= 0 && moved_at_[static_cast<size_t>(partner_[i])] > since) return false;
-    const Time reach = Reach(i);
+    const Time reach = row_[p].reach;
     int best = partner_[i];
     Time best_rank = rank_[i];
     // The log is in Update order: the moves since the row was ranked are its tail.
@@ -683,7 +680,7 @@ class UnaryConflicts {
     const size_t i = static_cast<size_t>(order_[p]);
     if (dirty_[i] == kRankMoved && RankMoved(p)) return true;
     ranked_at_[i] = stamp_;
-    const Time reach = Reach(i);
+    const Time reach = row_[p].reach;
     partner_[i] = -1;
     for (size_t q = p + 1; q < row_.size(); ++q) {
       if (row_[q].bounds.start >= reach) break;
@@ -720,7 +717,7 @@ class UnaryConflicts {
     Time reach = 0;  // Reach of the activity
     size_t setup_class = 0;
   };
-  std::vector<Laid> row_;        // now_ and the setup class of order_[p], at p
+  std::vector<Laid> row_;        // now_, the reach and the setup class of order_[p], at p
   std::vector<Time> key_;        // KeyOf(order_[p]), at p
   // A row is clean, or must be ranked again because its partners may have moved, or
   // because its own activity did.

@@ -5,6 +5,12 @@
 #include "core/check.h"
 
 namespace roverloop::core {
+namespace {
+
+// Relax's source when no point closes a cycle by being reached (no point has this id).
+constexpr PointId kNoSource = kOrigin - 1;
+
+}  // namespace
 
 TemporalNetwork::TemporalNetwork(Time horizon) : horizon_(horizon) {
   ROVERLOOP_CHECK(horizon >= 0);
@@ -67,7 +73,7 @@ void TemporalNetwork::Rollback() {
 // arcs (kUpper), or lb(start) >= lb(x) - distance along its in arcs; kRecord: onto the
 // trail. Calls moved(p) for each point p whose bound it changes; false on a bound past
 // the other one, or on reaching `source` (a negative cycle through the edge that
-// started the propagation; kOrigin - 1: none).
+// started the propagation; kNoSource: none).
 template <bool kUpper, bool kRecord, typename Moved>
 bool TemporalNetwork::Relax(PointId x, PointId source, Moved moved) {
   std::vector<Time>& bound = kUpper ? ub_ : lb_;
@@ -360,7 +366,7 @@ void TemporalNetwork::RecomputeAll() {
 template <bool kUpper, bool kRecord>
 bool TemporalNetwork::Settle(std::vector<PointId>& queued, size_t repops) {
   const size_t n = static_cast<size_t>(num_points());
-  auto relax = [&](PointId x, auto mark) { return Relax<kUpper, kRecord>(x, kOrigin - 1, mark); };
+  auto relax = [&](PointId x, auto mark) { return Relax<kUpper, kRecord>(x, kNoSource, mark); };
   const size_t slots = n + 1;
   if (ring_.size() < slots) ring_.resize(slots);
   size_t head = 0;
