@@ -25,6 +25,10 @@ def run_script(name, roverloop, *args):
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
         sys.exit(f"{' '.join(cmd)} exited {done.returncode}:\n{done.stdout}\n{done.stderr}")
+    # What a script made again, and why, stays in the test's log.
+    for line in done.stderr.splitlines():
+        if "running it again" in line:
+            print(line)
     return done.stdout
 
 
@@ -133,9 +137,13 @@ def fault_campaign(roverloop, work):
     # The agent losses happen at the same cycle every time: a second campaign traces the same.
     again = os.path.join(work, "again")
     run_script("fault-campaign", roverloop, "--quick", "--kinds", "agent_lost", "--out", again)
-    hashes = lambda rows: [(r["dispatch"], r["seed"], r["trace_hash"]) for r in rows if r["kind"] == "agent_lost"]
-    check(hashes(read_csv(os.path.join(again, "fault-campaign-runs.csv"), run_columns)) == hashes(runs),
-          "fault-campaign: agent_lost runs gave other trace hashes the second time")
+    lost = lambda rows: [r for r in rows if r["kind"] == "agent_lost"]
+    first, second = lost(runs), lost(read_csv(os.path.join(again, "fault-campaign-runs.csv"), run_columns))
+    differ = [f"{a['dispatch']}, seed {a['seed']}: {a['trace_hash']} ({a['failure'] or 'no failure'}) then "
+              f"{b['trace_hash']} ({b['failure'] or 'no failure'})"
+              for a, b in zip(first, second) if a["trace_hash"] != b["trace_hash"]]
+    check(len(first) == len(second) and not differ,
+          "fault-campaign: agent_lost runs gave other trace hashes the second time: " + "; ".join(differ))
 
 
 def bad_flags(roverloop, work):
