@@ -6,3 +6,6 @@ add_library(roverloop_core ${ROVERLOOP_CORE_SOURCES})
 target_include_directories(roverloop_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(roverloop_core PUBLIC Eigen3::Eigen)
 target_link_libraries(roverloop_core PRIVATE roverloop_warnings)
+# The scheduler's inner loops (ESTA's conflict scans, the network's propagation) gain
+# 2-4% a pass at -O3 over RelWithDebInfo's -O2 (robot_esta_benchmark, alternated runs).
+target_compile_options(roverloop_core PRIVATE $<$<CONFIG:RelWithDebInfo>:-O3>)
