@@ -653,11 +653,19 @@ core::StatusOr<std::unique_ptr<AgentLink>> LinkServer::Connect(int rover,
     return slot.pending != nullptr || core_->shut_down;
   });
   if (slot.pending == nullptr) {
+    // What may say why: the connections refused so far, and this rover's links lost.
+    const std::string who = "rover '" + core_->name(rover) + "'";
+    std::string seen;
+    for (const std::string& refusal : core_->refusals) seen += "; refused " + refusal;
+    for (const std::string& loss : core_->losses) {
+      if (loss.rfind(who + " ", 0) == 0) seen += "; " + loss;
+    }
     return core::Status::Error(
-        "rover '" + core_->name(rover) + "' (index " + std::to_string(rover) + "): " +
+        who + " (index " + std::to_string(rover) + "): " +
         (ready ? std::string("the link server was shut down before its agent joined")
                : "its agent did not join within " + Millis(core_->options.join_deadline) +
-                     " (join_deadline)"));
+                     " (join_deadline)") +
+        seen);
   }
   std::shared_ptr<Connection> connection = std::move(slot.pending);
   slot.pending.reset();

@@ -584,6 +584,34 @@ TEST_F(LinkServerTest, ConnectFailsWhenTheAgentNeverJoins) {
   EXPECT_FALSE(server_->Connect(2, MakeWelcome(2)).ok());
 }
 
+TEST_F(LinkServerTest, AJoinThatTimesOutSaysWhatWasRefusedAndWhatWasLost) {
+  LinkServerOptions server_options = FastOptions();
+  server_options.join_deadline = milliseconds(200);
+  StartServer(server_options);
+  agents::AgentClientOptions options = ClientOptions("zed");
+  const auto echo = [](const proto::Welcome&) -> core::StatusOr<agents::EnvelopeHandler> {
+    return agents::EnvelopeHandler(Echo);
+  };
+  EXPECT_FALSE(agents::RunAgentClient(options, echo).ok());
+  options.rover = "a";
+  EXPECT_FALSE(agents::RunAgentClient(options, [](const proto::Welcome&) -> core::StatusOr<agents::EnvelopeHandler> {
+                 return core::Status::Error("no such scenario here");
+               }).ok());
+  ASSERT_TRUE(WaitFor([&] { return !server_->losses().empty(); }));
+  const std::string refused = "; refused " + server_->refusals().at(0);
+  EXPECT_NE(refused.find(": hello.rover = 'zed': not one of the scenario's rovers (a, b)"), std::string::npos) << refused;
+  // Rover a joined and was lost before the host took its link: both are named.
+  const core::StatusOr<std::unique_ptr<AgentLink>> a = server_->Connect(0, MakeWelcome(0));
+  ASSERT_FALSE(a.ok());
+  EXPECT_EQ(a.status().message(),
+            "rover 'a' (index 0): its agent did not join within 200 ms (join_deadline)" + refused +
+                "; rover 'a' lost: its agent said goodbye ('cannot serve rover 'a': no such scenario here')");
+  // Another rover's loss is not b's.
+  const core::StatusOr<std::unique_ptr<AgentLink>> b = server_->Connect(1, MakeWelcome(1));
+  ASSERT_FALSE(b.ok());
+  EXPECT_EQ(b.status().message(), "rover 'b' (index 1): its agent did not join within 200 ms (join_deadline)" + refused);
+}
+
 TEST_F(LinkServerTest, ClientReportsRefusalAndUnreachableCoordinator) {
   StartServer();
   agents::AgentClientOptions options = ClientOptions("zed");
