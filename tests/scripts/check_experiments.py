@@ -25,10 +25,6 @@ def run_script(name, roverloop, *args):
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
         sys.exit(f"{' '.join(cmd)} exited {done.returncode}:\n{done.stdout}\n{done.stderr}")
-    # What a script made again, and why, stays in the test's log.
-    for line in done.stderr.splitlines():
-        if "running it again" in line:
-            print(line)
     return done.stdout
 
 
@@ -110,6 +106,7 @@ def fault_campaign(roverloop, work):
             check(r["growth_pct"] == "", f"{what}: a growth for a mission not completed")
         if r["kind"] == "agent_lost":
             check(r["agents_lost"] == r["faults"] and r["faults"] in ("0", "1"), f"{what}: agents lost")
+            check("did not join" not in r["failure"], f"{what}: the mission never started ({r['failure']})")
         if r["kind"] == "rover_disabled":
             check(r["rovers_disabled"] == r["faults"] and int(r["faults"]) <= 1, f"{what}: rovers disabled")
         if r["kind"] not in ("agent_lost", "rover_disabled"):
