@@ -653,10 +653,16 @@ core::StatusOr<std::unique_ptr<AgentLink>> LinkServer::Connect(int rover,
     return slot.pending != nullptr || core_->shut_down;
   });
   if (slot.pending == nullptr) {
-    // What may say why: the connections refused so far, and this rover's links lost.
+    // What may say why: the connections refused so far (the last few), and this rover's
+    // links lost.
+    constexpr size_t kShown = 5;
     const std::string who = "rover '" + core_->name(rover) + "'";
+    const std::vector<std::string>& refusals = core_->refusals;
     std::string seen;
-    for (const std::string& refusal : core_->refusals) seen += "; refused " + refusal;
+    if (refusals.size() > kShown) seen += "; " + std::to_string(refusals.size() - kShown) + " connections refused before";
+    for (size_t i = refusals.size() > kShown ? refusals.size() - kShown : 0; i < refusals.size(); ++i) {
+      seen += "; refused " + refusals[i];
+    }
     for (const std::string& loss : core_->losses) {
       if (loss.rfind(who + " ", 0) == 0) seen += "; " + loss;
     }

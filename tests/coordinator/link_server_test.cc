@@ -610,6 +610,16 @@ TEST_F(LinkServerTest, AJoinThatTimesOutSaysWhatWasRefusedAndWhatWasLost) {
   const core::StatusOr<std::unique_ptr<AgentLink>> b = server_->Connect(1, MakeWelcome(1));
   ASSERT_FALSE(b.ok());
   EXPECT_EQ(b.status().message(), "rover 'b' (index 1): its agent did not join within 200 ms (join_deadline)" + refused);
+  // Of many refusals, the last five are named.
+  options.rover = "zed";
+  for (int i = 0; i < 6; ++i) EXPECT_FALSE(agents::RunAgentClient(options, echo).ok());
+  ASSERT_TRUE(WaitFor([&] { return server_->refusals().size() == 7; }));
+  const std::string many = server_->Connect(1, MakeWelcome(1)).status().message();
+  EXPECT_EQ(many.rfind("rover 'b' (index 1): its agent did not join within 200 ms (join_deadline); "
+                       "2 connections refused before; refused ", 0), 0u) << many;
+  size_t named = 0;
+  for (size_t at = many.find("; refused "); at != std::string::npos; at = many.find("; refused ", at + 1)) ++named;
+  EXPECT_EQ(named, 5u) << many;
 }
 
 TEST_F(LinkServerTest, ClientReportsRefusalAndUnreachableCoordinator) {
