@@ -113,8 +113,9 @@ struct ConflictSet {
 };
 
 // What the last ranked sweep of one cumulative resource found (CollectCumulative): the
-// earliest times it swept, and the peaks it reached, in order, each with the sweep's
-// state after it and the sets sampled there.
+// earliest times it swept, and the peaks it reached with checkpoints between them (a
+// state below the capacity, without sets), in order, each with the sweep's state after
+// it and the sets sampled there.
 struct CumulativeSweep {
   struct Peak {
     Time time = 0;
@@ -915,9 +916,8 @@ void CollectCumulative(const PartialOrderSchedule& pos, const CumulativeResource
     }
   };
   // The sweep's state: the next use to start, how many have ended, the demand of those
-  // active, and the peak's members by decreasing demand, kept from peak to peak: the
-  // uses that started since the last peak are sorted and merged in, those that ended
-  // dropped.
+  // active, and the uses active at the last peak or checkpoint by decreasing demand
+  // (`gather` brings them up to date).
   size_t next = 0;
   size_t ended = 0;
   int64_t demand = 0;
